@@ -1,0 +1,34 @@
+# Two entry points on a fresh machine with Python 3.11:
+#   make reproduce   set up .venv and run the full workflow (snakemake -c2)
+#   make test        set up .venv and run the test suite
+PYTHON ?= python3.11
+VENV := .venv
+BIN := $(VENV)/bin
+CORES ?= 2
+export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
+
+.PHONY: reproduce test venv benchmark clean
+
+$(BIN)/python:
+	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "error: $(PYTHON) not found (set PYTHON=...)"; exit 1; }
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(VENV)/.installed: $(BIN)/python requirements.lock pyproject.toml
+	$(BIN)/pip install --quiet -r requirements.lock
+	$(BIN)/pip install --quiet --no-deps -e .
+	touch $@
+
+venv: $(VENV)/.installed
+
+reproduce: venv
+	$(BIN)/snakemake -c$(CORES)
+
+test: venv
+	$(BIN)/python -m pytest -q
+
+benchmark: venv
+	$(BIN)/python benchmarks/bench_engine.py
+
+clean:
+	rm -rf results .snakemake .numba_cache

@@ -1,0 +1,158 @@
+"""Command line: ``rft simulate DESIGN [flags]`` (SI units; ``*-deg`` flags for angles).
+
+Bad input exits with code 2 and a one-line message naming the flag.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from rftcore import geometry as geo
+from rftcore.media import GENERIC_SAND
+from rftcore.simulate import Conditions, SolverSettings, simulate
+
+DEG = math.pi / 180.0
+
+# API field -> flag, for error messages.
+_FLAG_OF = {
+    "bend_angle": "--bend-angle-deg", "length": "--length", "radius": "--radius", "chi": "--chi",
+    "height": "--height", "vertex_depth": "--vertex-depth", "width": "--width", "mass": "--mass",
+    "omega": "--omega", "gravity": "--gravity", "drawbar": "--drawbar", "zeta_hat": "--zeta-hat",
+    "spring_mass": "--spring-mass", "duration": "--duration", "rtol": "--rtol", "atol": "--atol",
+    "crossings": "--crossings", "periods": "--periods", "segments_per_bar": "--segments",
+    "n_segments": "--segments", "contact_smoothing": "--contact-smoothing",
+    "initial_axle_height": "--initial-height", "max_step": "--max-step", "steady_rtol": "--steady-rtol",
+    "max_steps": "--max-steps", "sink_limit": "--sink-limit",
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2 (argparse's own convention)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _crossings(text):
+    try:
+        u, v = (int(p) for p in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected two integers U,V (e.g. 3,6)")
+    return (u, v)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="rft", description="Resistive Force Theory wheel simulations (Slonaker 2015).")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sim = sub.add_parser("simulate", help="simulate one wheel at one condition and print the steady-state averages")
+    sim.add_argument("design", choices=geo.DESIGNS, help="wheel design")
+    g = sim.add_argument_group("design (SI)")
+    angle = g.add_mutually_exclusive_group()
+    angle.add_argument("--bend-angle-deg", type=float, help="four-spoke hinge angle theta, deg (Fig. 2-1)")
+    angle.add_argument("--bend-angle", type=float, help="four-spoke hinge angle theta, rad")
+    g.add_argument("--length", type=float, help="four-spoke bar length L (axle to hinge), m")
+    g.add_argument("--chi", type=float, help="superball shape parameter chi (eq. 2.1), > 0")
+    g.add_argument("--radius", type=float, help="superball/cylinder radius R, m")
+    g.add_argument("--height", type=float, help="triangle tread height H, m")
+    g.add_argument("--vertex-depth", type=float, help="triangle vertex depth along the tread, m")
+    g.add_argument("--vertex-offset", type=float, default=None, help="triangle vertex offset from the tread axis, m (default 0.15 H)")
+    g.add_argument("--segments", type=int, default=None, help="segments per bar (treaded) or around the rim (solid)")
+    c = sim.add_argument_group("conditions (SI)")
+    c.add_argument("--width", type=float, required=True, help="out-of-plane width D, m")
+    c.add_argument("--mass", type=float, required=True, help="wheel mass m, kg")
+    om = c.add_mutually_exclusive_group(required=True)
+    om.add_argument("--omega", type=float, help="rotation rate, rad/s, clockwise positive")
+    om.add_argument("--omega-deg-per-s", type=float, help="rotation rate, deg/s")
+    c.add_argument("--gravity", type=float, default=9.81, help="m/s^2 (default 9.81)")
+    c.add_argument("--drawbar", type=float, default=0.0, help="drawbar force opposing +x, N (default 0)")
+    c.add_argument("--zeta-hat", type=float, default=GENERIC_SAND.zeta_hat, help="sand factor zeta_hat of eq. 2.9 (default 2.576/9.81)")
+    c.add_argument("--spring-mass", type=float, default=0.0, help="rig spring lift as mass, kg (A.2 Fspring; default 0)")
+    c.add_argument("--initial-height", type=float, default=0.0, help="initial axle height, m (default 0: A.1)")
+    s = sim.add_argument_group("solver")
+    s.add_argument("--duration", type=float, default=None, help="s (default: 2 turns thesis, 8 turns exact)")
+    s.add_argument("--rtol", type=float, default=1e-4, help="relative tolerance (default 1e-4, A.1)")
+    s.add_argument("--atol", type=float, default=1e-7, help="absolute tolerance (default 1e-7, A.1)")
+    s.add_argument("--max-step", type=float, default=None, help="largest step, s (default 0.1 duration)")
+    s.add_argument("--averaging", choices=("thesis", "exact"), default="thesis", help="period averaging (default thesis)")
+    s.add_argument("--crossings", type=_crossings, default=(3, 6), help="thesis mode: crossings U,V (default 3,6, A.1)")
+    s.add_argument("--periods", type=int, default=4, help="exact mode: intervals per window (default 4)")
+    s.add_argument("--steady-rtol", type=float, default=1e-3, help="exact mode: periodicity tolerance (default 1e-3)")
+    s.add_argument("--contact-smoothing", type=float, default=0.0, help="solid wheels: n.v ramp width, m/s (default 0: thesis step)")
+    s.add_argument("--max-steps", type=int, default=2_000_000, help="step budget (default 2e6)")
+    s.add_argument("--sink-limit", type=float, default=None, help="axle depth that counts as sunk, m (default 10 outer radii)")
+    out = sim.add_argument_group("output")
+    out.add_argument("--json", action="store_true", help="print the result as JSON")
+    out.add_argument("--trajectory", metavar="FILE.nc", help="write the trajectory as NetCDF")
+    return parser
+
+
+def _require(parser, args, *names):
+    for name in names:
+        if getattr(args, name) is None:
+            parser.error(f"--{name.replace('_', '-')} is required for design {args.design!r}")
+
+
+def _geometry(parser, args):
+    seg = {} if args.segments is None else ({"n_segments": args.segments} if args.design in ("superball", "cylinder") else {"segments_per_bar": args.segments})
+    if args.design == "four-spoke":
+        if args.bend_angle is None and args.bend_angle_deg is None:
+            parser.error("--bend-angle-deg (or --bend-angle) is required for design 'four-spoke'")
+        _require(parser, args, "length")
+        theta = args.bend_angle if args.bend_angle is not None else args.bend_angle_deg * DEG
+        return geo.four_spoke(theta, args.length, **seg)
+    if args.design == "superball":
+        _require(parser, args, "chi", "radius")
+        return geo.superball(args.chi, args.radius, **seg)
+    if args.design == "cylinder":
+        _require(parser, args, "radius")
+        return geo.cylinder(args.radius, **seg)
+    _require(parser, args, "height", "vertex_depth")
+    offset = args.vertex_offset if args.vertex_offset is not None else 0.15 * args.height
+    return geo.triangle_wheel(args.vertex_depth, args.height, offset, **seg)
+
+
+def _flag_error(parser, exc: ValueError):
+    message = str(exc)
+    field = message.split(" ", 1)[0].split(".")[-1]
+    flag = _FLAG_OF.get(field)
+    parser.error(f"{flag}: {message}" if flag else message)
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    sim = parser._subparsers._group_actions[0].choices["simulate"]
+    try:
+        geometry = _geometry(sim, args)
+        omega = args.omega if args.omega is not None else args.omega_deg_per_s * DEG
+        if not (math.isfinite(args.zeta_hat) and args.zeta_hat > 0):
+            raise ValueError(f"zeta_hat = {args.zeta_hat!r}: must be a finite number in (0, inf)")
+        conditions = Conditions(
+            omega=omega, mass=args.mass, width=args.width, gravity=args.gravity, drawbar=args.drawbar,
+            spring_mass=args.spring_mass, medium=GENERIC_SAND.with_zeta_hat(args.zeta_hat),
+            initial_axle_height=args.initial_height).validate()
+        solver = SolverSettings(
+            averaging=args.averaging, crossings=args.crossings, periods=args.periods, steady_rtol=args.steady_rtol,
+            rtol=args.rtol, atol=args.atol, duration=args.duration, max_step=args.max_step,
+            contact_smoothing=args.contact_smoothing, max_steps=args.max_steps, sink_limit=args.sink_limit).validate()
+    except ValueError as exc:
+        _flag_error(sim, exc)
+    result = simulate(geometry, conditions, solver, trajectory=bool(args.trajectory))
+    if args.trajectory:
+        result.trajectory.to_netcdf(args.trajectory, engine="netcdf4")
+    if args.json:
+        print(json.dumps(result.to_dict(), allow_nan=True))
+    else:
+        print(f"status              {result.status.name.lower()} ({result.status.description})")
+        print(f"v_avg               {result.v_avg:.6g} m/s")
+        print(f"power_avg           {result.power_avg:.6g} W")
+        print(f"slip                {result.slip:.6g}")
+        print(f"cost_of_transport   {result.cost_of_transport:.6g}")
+        print(f"axle_height_avg     {result.axle_height_avg:.6g} m")
+        print(f"window              t = {result.t_first:.6g} .. {result.t_last:.6g} s ({result.averaging} averaging, {result.n_markers} crossings)")
+    return 0 if result.status == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,38 @@
+"""Status codes stored with every simulated point.
+
+A point that fails is stored as NaN plus one of these codes; it never raises
+inside a sweep. The integer values are part of the NetCDF cube format: never
+renumber them, only append.
+"""
+
+from enum import IntEnum
+
+
+class Status(IntEnum):
+    OK = 0
+    NO_STEADY_STATE = 1  # exact mode: the last two windows of periods disagree
+    TOO_FEW_CROSSINGS = 2  # fewer v_z upward crossings than the averaging needs
+    SANK = 3  # the axle fell below the sink limit
+    STEP_UNDERFLOW = 4  # the step size fell to 16 eps(t), as in MATLAB's ode45
+    STEP_BUDGET = 5  # more accepted + rejected steps than max_steps
+    NON_FINITE = 6  # the state became NaN or infinite
+
+    @property
+    def description(self) -> str:
+        return _DESCRIPTIONS[self]
+
+
+_DESCRIPTIONS = {
+    Status.OK: "ok",
+    Status.NO_STEADY_STATE: "no steady state: successive windows of periods disagree",
+    Status.TOO_FEW_CROSSINGS: "too few upward v_z crossings for the requested averaging",
+    Status.SANK: "the wheel sank below the sink limit",
+    Status.STEP_UNDERFLOW: "step-size underflow (step fell to 16 eps(t))",
+    Status.STEP_BUDGET: "step budget exhausted (max_steps)",
+    Status.NON_FINITE: "the state became non-finite",
+}
+
+
+def flag_meanings() -> str:
+    """CF `flag_meanings` attribute: space-separated names, in code order."""
+    return " ".join(s.name.lower() for s in Status)

@@ -1,0 +1,95 @@
+"""Plain NumPy/SciPy twins of the kernels, written from the thesis' equations.
+
+Independent of rftcore's kernels: used by the tests and by the benchmark.
+Follows A.1/A.2 literally: positions by the rotation matrix (eq. 1.9), beta
+wrapped as in eq. 1.12, gamma from atan with the pi branch of eq. 1.13, the
+double Fourier sums of eqs. 1.3-1.4 written as 2 pi (m beta / pi + n gamma / 2 pi).
+"""
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+# thesis Table 1.1, N/cm^3: (m, n) -> value
+TABLE_1_1 = {
+    "A": {(0, 0): 0.206, (1, 0): 0.169},
+    "B": {(1, 1): 0.212, (0, 1): 0.358, (-1, 1): 0.055},
+    "C": {(1, 1): -0.124, (0, 1): 0.253, (-1, 1): 0.007},
+    "D": {(1, 0): 0.088},
+}
+ORDER_MAG = 1e6  # A.1: N/cm^3 -> N/m^3
+
+
+def alpha_numpy(beta, gamma, gravity=9.81, table=TABLE_1_1):
+    """(alpha_x, alpha_z) in N/m^3, eqs. 1.3-1.4 with zeta = 2.576 g / 9.81 (A.1)."""
+    beta = np.asarray(beta, float)
+    gamma = np.asarray(gamma, float)
+    scale = 2.576 * (gravity / 9.81) * ORDER_MAG
+    az = np.zeros(np.broadcast(beta, gamma).shape)
+    ax = np.zeros_like(az)
+    for m in (-1, 0, 1):
+        for n in (0, 1):
+            arg = 2 * np.pi * (m * beta / np.pi + n * gamma / (2 * np.pi))
+            az = az + table["A"].get((m, n), 0.0) * np.cos(arg) + table["B"].get((m, n), 0.0) * np.sin(arg)
+            ax = ax + table["C"].get((m, n), 0.0) * np.cos(arg) + table["D"].get((m, n), 0.0) * np.sin(arg)
+    return scale * ax, scale * az
+
+
+def segment_state(t, state, geometry, omega):
+    """Absolute positions, velocities, beta and gamma of every segment (eqs. 1.9-1.13)."""
+    vx_axle, vz_axle, x_axle, z_axle = state[:4]
+    c, s = np.cos(omega * t), np.sin(omega * t)
+    x = x_axle + c * geometry.x + s * geometry.z
+    z = z_axle - s * geometry.x + c * geometry.z
+    vx = vx_axle + omega * (z - z_axle)
+    vz = vz_axle - omega * (x - x_axle)
+    beta = geometry.beta + omega * t
+    beta = np.where(beta <= np.pi / 2, beta, beta - np.pi)  # eq. 1.12 (A.2), as printed
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gamma = np.where(vx < 0, np.arctan(vz / vx), np.arctan(vz / vx) + np.pi)  # eq. 1.13
+    return x, z, vx, vz, beta, gamma
+
+
+def segment_forces_numpy(t, state, geometry, conditions, smoothing=0.0):
+    x, z, vx, vz, beta, gamma = segment_state(t, state, geometry, conditions.omega)
+    ax, az = alpha_numpy(beta, gamma, conditions.gravity)
+    ax = ax * conditions.medium.zeta_hat / (2.576 / 9.81)
+    az = az * conditions.medium.zeta_hat / (2.576 / 9.81)
+    depth = np.where(z <= 0, -z, 0.0)
+    share = np.ones_like(z)
+    if geometry.solid:
+        c, s = np.cos(conditions.omega * t), np.sin(conditions.omega * t)
+        nx = c * geometry.normal_x + s * geometry.normal_z
+        nz = -s * geometry.normal_x + c * geometry.normal_z
+        nv = nx * vx + nz * vz
+        share = np.clip(nv / smoothing, 0, 1) if smoothing > 0 else (nv > 0).astype(float)
+    fx = share * ax * geometry.length * conditions.width * depth
+    fz = share * az * geometry.length * conditions.width * depth
+    return x, z, fx, fz
+
+
+def rhs_numpy(t, state, geometry, conditions, smoothing=0.0):
+    """eq. 1.16 / A.2: d/dt (v_x, v_z, x, z, E)."""
+    x, z, fx, fz = segment_forces_numpy(t, state, geometry, conditions, smoothing)
+    torque = np.sum((x - state[2]) * fz - (z - state[3]) * fx)
+    m, g = conditions.mass, conditions.gravity
+    return np.array([
+        (fx.sum() - conditions.drawbar) / m,
+        (fz.sum() - m * g + conditions.spring_mass * g) / m,
+        state[0], state[1], conditions.omega * torque,
+    ])
+
+
+def average_scipy(geometry, conditions, duration, crossings=(3, 6), rtol=1e-4, atol=1e-7):
+    """v_avg and P_avg between upward v_z crossings U and V found as solve_ivp events (RK45)."""
+    def vz_up(t, y, *_):
+        return y[1]
+    vz_up.direction = 1.0
+    sol = solve_ivp(rhs_numpy, (0.0, duration), np.array([0, 0, 0, conditions.initial_axle_height, 0.0]),
+                    method="RK45", rtol=rtol, atol=atol, events=vz_up, args=(geometry, conditions))
+    t_ev, y_ev = sol.t_events[0], sol.y_events[0]
+    # drop a crossing at t = 0 (v_z starts at exactly 0)
+    keep = t_ev > 0
+    t_ev, y_ev = t_ev[keep], y_ev[keep]
+    u, v = crossings[0] - 1, crossings[1] - 1
+    dt = t_ev[v] - t_ev[u]
+    return (y_ev[v, 2] - y_ev[u, 2]) / dt, (y_ev[v, 4] - y_ev[u, 4]) / dt, sol.nfev

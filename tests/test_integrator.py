@@ -1,0 +1,72 @@
+"""The Dormand-Prince integrator against SciPy's RK45 and its own continuous extension."""
+
+import math
+
+import numpy as np
+import pytest
+from conftest import DEG
+from reference import average_scipy, rhs_numpy
+from scipy.integrate import solve_ivp
+
+from rftcore import Conditions, SolverSettings, four_spoke, simulate
+from rftcore.geometry import WheelGeometry
+from rftcore.integrator import _BI, N_SOLVER, S_ATOL, S_MAX_STEPS, S_REFINE, S_RTOL, S_T_END, S_Z_FLOOR
+from rftcore.engine import run_trajectory
+from rftcore.simulate import _pack
+from rftcore.trajectory import run_path
+
+
+def test_continuous_extension_ends_on_the_fifth_order_step():
+    # ntrp45 at s = 1 must reproduce ynew = y + h sum b_j K_j
+    b = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
+    np.testing.assert_allclose(_BI.sum(axis=1), b, atol=1e-15)
+
+
+def sliding_plate():
+    """One horizontal plate, not rotating, dragged through the sand: a smooth ODE (v_x > 0 throughout)."""
+    g = WheelGeometry("plate", np.array([0.0]), np.array([0.0]), np.array([0.0]), np.array([0.05]),
+                      np.array([0.0]), np.array([0.0]), False, 0.05, 0.025)
+    c = Conditions(omega=1e-300, mass=2.0, width=0.05, gravity=9.81, initial_axle_height=-0.02)
+    return g, c
+
+
+def test_smooth_problem_matches_solve_ivp():
+    g, c = sliding_plate()
+    y0 = np.array([1.5, 0.0, 0.0, -0.02, 0.0])
+    t_end = 0.05
+    a = _pack([g], [c], SolverSettings())
+    solver = np.zeros(N_SOLVER)
+    solver[[S_T_END, S_RTOL, S_ATOL, S_REFINE, S_MAX_STEPS, S_Z_FLOOR]] = (t_end, 1e-10, 1e-13, 4, 10**6, -10)
+    code, n, t, y, *_ = run_trajectory(y0, solver, a["body_x"], a["body_z"], *(a[k] for k in ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")),
+                                       a["solid"][0], a["params"][0], a["coeffs"][0], 16, 100000)
+    assert code == 0
+    t, y = t[:n], y[:n]
+    assert np.all(y[:, 0] > 0.1)  # stays on the smooth branch
+    assert y[-1, 0] < 1.4 and abs(y[-1, 3] + 0.02) > 1e-4  # and really moves
+    ref = solve_ivp(rhs_numpy, (0, t_end), y0, method="RK45", rtol=1e-12, atol=1e-14, dense_output=True, args=(g, c))
+    np.testing.assert_allclose(y, ref.sol(t).T, rtol=1e-8, atol=1e-11)
+
+
+def test_mars_wheel_agrees_with_scipy_rk45(mars_earth):
+    (geometry, conditions), _ = mars_earth
+    v_ref, p_ref, _ = average_scipy(geometry, conditions, duration=25.0, crossings=(3, 6))
+    thesis = simulate(geometry, conditions, SolverSettings(duration=25.0))
+    # different correct DP implementations agree to ~1e-5 here (model notes); allow 1e-4
+    assert thesis.v_avg == pytest.approx(v_ref, rel=1e-4)
+    assert thesis.power_avg == pytest.approx(p_ref, rel=1e-4)
+    # the Mars wheel settles before the 3rd crossing, so the exact mode's late window agrees too
+    exact = simulate(geometry, conditions, SolverSettings(averaging="exact"))
+    assert exact.status == 0 and exact.n_markers >= 9
+    assert exact.v_avg == pytest.approx(v_ref, rel=1e-4)
+    assert exact.power_avg == pytest.approx(p_ref, rel=1e-4)
+
+
+def test_trajectory_markers_are_upward_crossings(mars_earth):
+    (geometry, conditions), _ = mars_earth
+    t, y, _, lin_t, ev_t, code = run_path(geometry, conditions, SolverSettings(duration=25.0))
+    assert code == 0 and len(lin_t) == len(ev_t) >= 6
+    np.testing.assert_allclose(lin_t, ev_t, atol=0.05)
+    vz_at = np.interp(ev_t, t, y[:, 1])
+    assert np.all(np.abs(vz_at) < 1e-3)
+    # one marker per quarter turn at theta = 150 deg (model notes)
+    np.testing.assert_allclose(np.diff(ev_t)[2:], (math.pi / 2) / conditions.omega, rtol=1e-3)

@@ -1,0 +1,85 @@
+"""Failed points are NaN plus a status, never an exception; sweeps are deterministic."""
+
+import math
+
+import numpy as np
+import pytest
+from conftest import DEG
+
+from rftcore import Conditions, SolverSettings, Status, cylinder, four_spoke, simulate, sweep
+
+
+@pytest.fixture(scope="module")
+def wheel():
+    return four_spoke(150 * DEG, 0.1), Conditions(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)
+
+
+def assert_failed(result, status):
+    assert result.status == status
+    assert math.isnan(result.v_avg) and math.isnan(result.power_avg)
+
+
+def test_too_short_for_the_crossings(wheel):
+    assert_failed(simulate(*wheel, SolverSettings(duration=5.0)), Status.TOO_FEW_CROSSINGS)
+    assert_failed(simulate(*wheel, SolverSettings(averaging="exact", duration=20.0)), Status.TOO_FEW_CROSSINGS)
+
+
+def test_wheel_sinks_below_the_limit(wheel):
+    g, c = wheel
+    heavy = Conditions(omega=c.omega, mass=5000.0, width=0.2, gravity=3.71)
+    assert_failed(simulate(g, heavy, SolverSettings(sink_limit=0.05)), Status.SANK)
+
+
+def test_step_budget(wheel):
+    assert_failed(simulate(*wheel, SolverSettings(max_steps=50)), Status.STEP_BUDGET)
+
+
+def test_circle_chatter_is_reported_not_raised():
+    # section 2.2's leading-edge rule on a circle: n.v ~ 0 all round the rim (model notes)
+    g = cylinder(0.08, 200)
+    c = Conditions(omega=30 * DEG, mass=4.0, width=0.15, drawbar=2.0, initial_axle_height=-0.02)
+    r = simulate(g, c, SolverSettings(max_steps=20000, duration=20.0))
+    assert r.status in (Status.STEP_BUDGET, Status.OK, Status.TOO_FEW_CROSSINGS)
+    if r.status != Status.OK:
+        assert math.isnan(r.v_avg)
+
+
+def test_no_steady_state_when_windows_disagree(wheel):
+    # a transient window judged with an impossible tolerance
+    r = simulate(*wheel, SolverSettings(averaging="exact", steady_rtol=1e-12))
+    assert_failed(r, Status.NO_STEADY_STATE)
+    assert math.isfinite(r.v_drift)
+
+
+def test_sweep_mixes_good_and_failed_points_and_is_thread_independent(wheel):
+    g, c = wheel
+    conds = [c, Conditions(omega=c.omega, mass=5000.0, width=0.2, gravity=3.71), c]
+    geoms = [g, g, four_spoke(200 * DEG, 0.1)]
+    solver = SolverSettings(sink_limit=0.05)
+    one = sweep(geoms, conds, solver, threads=1, chunk=1)
+    two = sweep(geoms, conds, solver, threads=2, chunk=1)
+    np.testing.assert_array_equal(one["status"], [0, Status.SANK, 0])
+    for key in one:
+        np.testing.assert_array_equal(one[key], two[key])
+    assert np.isnan(one["v_avg"][1]) and np.isfinite(one["v_avg"][[0, 2]]).all()
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    ({"rtol": 0.0}, "rtol"), ({"rtol": 1.0}, "rtol"), ({"atol": -1.0}, "atol"), ({"crossings": (6, 3)}, "crossings"),
+    ({"averaging": "mean"}, "averaging"), ({"duration": float("nan")}, "duration"), ({"refine": 0}, "refine"),
+    ({"steady_rtol": 2.0}, "steady_rtol"), ({"contact_smoothing": -1.0}, "contact_smoothing"),
+])
+def test_bad_solver_settings_name_the_field(wheel, kwargs, field):
+    with pytest.raises(ValueError, match=field):
+        simulate(*wheel, SolverSettings(**kwargs))
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    ({"mass": -1.0}, "mass"), ({"mass": float("nan")}, "mass"), ({"width": 0.0}, "width"),
+    ({"omega": float("inf")}, "omega"), ({"gravity": 0.0}, "gravity"), ({"spring_mass": -1.0}, "spring_mass"),
+])
+def test_bad_conditions_name_the_field(wheel, kwargs, field):
+    g, c = wheel
+    bad = Conditions(**{**c.__dict__, **kwargs})
+    with pytest.raises(ValueError, match=field):
+        simulate(g, bad)
