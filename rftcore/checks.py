@@ -45,7 +45,8 @@ def table_2_4_rows():
     return rows
 
 
-def write_table_2_4(csv_path, md_path):
+def write_table_2_4(csv_path, md_path, log=None):
+    """Write Table 2.4 (ours beside the thesis') as CSV and Markdown; a summary line per row to ``log``."""
     rows = table_2_4_rows()
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
@@ -57,4 +58,6 @@ def write_table_2_4(csv_path, md_path):
         lines.append(f"| {r['case']} | {r['averaging']} | {r['v_avg_m_per_s']:.6g} | {r['thesis_v_avg_m_per_s']} | "
                      f"{r['power_avg_W']:.6g} | {r['thesis_power_avg_W']} | {r['v_rel_diff']:+.1e} | {r['power_rel_diff']:+.1e} |")
     write_text(md_path, "\n".join(lines) + "\n")
+    if log is not None:
+        write_text(log, "".join(f"{r['case']} {r['averaging']}: v = {r['v_avg_m_per_s']:.6g} m/s, P = {r['power_avg_W']:.6g} W\n" for r in rows))
     return rows

@@ -126,8 +126,6 @@ def main(argv=None) -> int:
     try:
         geometry = _geometry(sim, args)
         omega = args.omega if args.omega is not None else args.omega_deg_per_s * DEG
-        if not (math.isfinite(args.zeta_hat) and args.zeta_hat > 0):
-            raise ValueError(f"zeta_hat = {args.zeta_hat!r}: must be a finite number in (0, inf)")
         conditions = Conditions(
             omega=omega, mass=args.mass, width=args.width, gravity=args.gravity, drawbar=args.drawbar,
             spring_mass=args.spring_mass, medium=GENERIC_SAND.with_zeta_hat(args.zeta_hat),

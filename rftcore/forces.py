@@ -96,7 +96,8 @@ def wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, s
     (section 2.2, A.4), or with ``smoothing`` > 0 (m/s) a share
     min(1, n.v / smoothing) of it.  f = alpha L_seg W depth (eqs. 1.14-1.15).
 
-    The loop body is branch-free so that it vectorises.
+    Two passes: the first finds the buried segments (a cheap test; most of a
+    wheel is above the sand), the second, branch-free, computes their forces.
     """
     omega = params[P_OMEGA]
     width = params[P_WIDTH]
@@ -112,7 +113,17 @@ def wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, s
     fx_tot = 0.0
     fz_tot = 0.0
     torque = 0.0
-    for i in range(seg_x.shape[0]):
+    # Pass 1: which segments are below the surface (most of a wheel is above it).
+    n = seg_x.shape[0]
+    buried = np.empty(n, dtype=np.int64)
+    n_buried = 0
+    for i in range(n):
+        if z_axle + (-s * seg_x[i] + c * seg_z[i]) < 0.0:
+            buried[n_buried] = i
+            n_buried += 1
+    # Pass 2: forces on those only.
+    for j in range(n_buried):
+        i = buried[j]
         rx = c * seg_x[i] + s * seg_z[i]
         rz = -s * seg_x[i] + c * seg_z[i]
         depth = max(-(z_axle + rz), 0.0)

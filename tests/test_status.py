@@ -34,14 +34,15 @@ def test_step_budget(wheel):
     assert_failed(simulate(*wheel, SolverSettings(max_steps=50)), Status.STEP_BUDGET)
 
 
-def test_circle_chatter_is_reported_not_raised():
-    # section 2.2's leading-edge rule on a circle: n.v ~ 0 all round the rim (model notes)
+def test_cylinder_under_the_leading_edge_rule_gets_no_traction():
+    # at the edge midpoints of a regular polygon rotation is tangential, so n.v depends on the axle velocity
+    # alone (section 2.2 rule): the spinning cylinder digs in place and cannot push itself along (docs/model.md)
     g = cylinder(0.08, 200)
     c = Conditions(omega=30 * DEG, mass=4.0, width=0.15, drawbar=2.0, initial_axle_height=-0.02)
-    r = simulate(g, c, SolverSettings(max_steps=20000, duration=20.0))
-    assert r.status in (Status.STEP_BUDGET, Status.OK, Status.TOO_FEW_CROSSINGS)
-    if r.status != Status.OK:
-        assert math.isnan(r.v_avg)
+    r = simulate(g, c, SolverSettings(duration=20.0))
+    assert r.status == Status.OK
+    assert abs(r.v_avg) < 1e-4 * c.omega * g.outer_radius
+    assert r.power_avg > 0  # it spins in place, dissipating
 
 
 def test_no_steady_state_when_windows_disagree(wheel):

@@ -13,4 +13,4 @@ rule engine_check:
     run:
         from rftcore.checks import write_table_2_4
 
-        write_table_2_4(output.csv, output.md)
+        write_table_2_4(output.csv, output.md, log=log[0])
