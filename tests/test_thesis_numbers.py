@@ -37,3 +37,14 @@ def test_table_2_4_does_not_depend_on_duration(mars_earth):
     a = simulate(gm, cm, SolverSettings(duration=25.0))
     b = simulate(gm, cm, SolverSettings(duration=60.0))
     assert a.v_avg == b.v_avg and a.power_avg == b.power_avg
+
+
+def test_engine_check_uses_the_table_2_3_inputs(mars_earth):
+    from rftcore.checks import table_2_3
+
+    wheels = table_2_3()
+    for name, (g, c) in zip(("mars", "earth"), mars_earth):
+        lg, lc = wheels[name]
+        assert lg.parameters == g.parameters
+        for key in ("omega", "mass", "width", "gravity", "drawbar", "spring_mass"):
+            assert getattr(lc, key) == pytest.approx(getattr(c, key), rel=1e-14)
