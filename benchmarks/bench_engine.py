@@ -3,6 +3,8 @@
 Run by hand:  .venv/bin/python benchmarks/bench_engine.py
 Prints both answers (they must agree within 0.1%), the time ratio, and the
 nanoseconds per segment evaluation (kernel time / (RHS calls x segments)).
+The two are timed in alternation (ROUNDS rounds of one SciPy run and 10
+rftcore runs; best of each), so that a shared machine's slow spells fall on both.
 """
 
 import math
@@ -21,6 +23,7 @@ from rftcore.simulate import _pack  # noqa: E402
 
 DEG = math.pi / 180
 DURATION = 25.0  # A.1
+ROUNDS = 3
 
 
 def best_of(fn, repeat):
@@ -39,10 +42,14 @@ def main():
     args = _pack([geometry], [conditions], solver)
     out = np.empty((1, engine.N_OUT))
     engine.run_points(0, 1, out=out, **args)  # compile / load cache
-    t_kernel, _ = best_of(lambda: engine.run_points(0, 1, out=out, **args), 20)
+    sweep(geometry, conditions, solver)
+    t_kernel = t_api = t_scipy = math.inf
+    for _ in range(ROUNDS):
+        t, (v_ref, p_ref, nfev) = best_of(lambda: average_scipy(geometry, conditions, DURATION), 1)
+        t_scipy = min(t_scipy, t)
+        t_kernel = min(t_kernel, best_of(lambda: engine.run_points(0, 1, out=out, **args), 10)[0])
+        t_api = min(t_api, best_of(lambda: sweep(geometry, conditions, solver), 3)[0])
     v_ours, p_ours, n_rhs = out[0, engine.O_V_AVG], out[0, engine.O_POWER_AVG], out[0, engine.O_N_RHS]
-    t_api, _ = best_of(lambda: sweep(geometry, conditions, solver), 5)
-    t_scipy, (v_ref, p_ref, nfev) = best_of(lambda: average_scipy(geometry, conditions, DURATION), 2)
     # SciPy integrates the whole duration; rftcore stops after the 6th crossing: compare per RHS call too
     print(f"rftcore   v = {v_ours:.6f} m/s  P = {p_ours:.5f} W  {t_kernel * 1e3:8.2f} ms kernel, {t_api * 1e3:.2f} ms API, {n_rhs:.0f} RHS calls")
     print(f"scipy     v = {v_ref:.6f} m/s  P = {p_ref:.5f} W  {t_scipy * 1e3:8.2f} ms, {nfev} RHS calls")

@@ -117,7 +117,8 @@ scaling:                 # section 2.3 (docs/scaling.md)
   superball_gravity: 9.81
   superball_smoothing: 0.001
   superball_turns: 6.0
-  collapse_tight_rtol_four_spoke: 1.0e-06
+  collapse_tight_rtol_four_spoke: 1.0e-09
+  four_spoke_direction_smoothing: 0.001
   collapse_tight_rtol_superball: 1.0e-09
   tight_atol_ratio: 0.001
   zeta_factors: [0.1, 1.0, 10.0, 100.0, 1000.0]

@@ -25,6 +25,7 @@ _FLAG_OF = {
     "spring_mass": "--spring-mass", "duration": "--duration", "rtol": "--rtol", "atol": "--atol",
     "crossings": "--crossings", "periods": "--periods", "segments_per_bar": "--segments",
     "n_segments": "--segments", "contact_smoothing": "--contact-smoothing",
+    "direction_smoothing": "--direction-smoothing",
     "initial_axle_height": "--initial-height", "max_step": "--max-step", "steady_rtol": "--steady-rtol",
     "max_steps": "--max-steps", "sink_limit": "--sink-limit",
     # rft animate
@@ -80,6 +81,8 @@ def _add_run_arguments(sim):
     s.add_argument("--periods", type=int, default=4, help="exact mode: intervals per window (default 4)")
     s.add_argument("--steady-rtol", type=float, default=1e-3, help="exact mode: periodicity tolerance (default 1e-3)")
     s.add_argument("--contact-smoothing", type=float, default=0.0, help="solid wheels: n.v ramp width, m/s (default 0: thesis step)")
+    s.add_argument("--direction-smoothing", type=float, default=0.0,
+                   help="force direction from v / sqrt(|v|^2 + eps^2), eps in m/s (default 0: thesis)")
     s.add_argument("--max-steps", type=int, default=2_000_000, help="step budget (default 2e6)")
     s.add_argument("--sink-limit", type=float, default=None, help="axle depth that counts as sunk, m (default 10 outer radii)")
 
@@ -165,7 +168,7 @@ def _inputs(sub, args):
         solver = SolverSettings(
             averaging=args.averaging, crossings=args.crossings, periods=args.periods, steady_rtol=args.steady_rtol,
             rtol=args.rtol, atol=args.atol, duration=args.duration, max_step=args.max_step,
-            contact_smoothing=args.contact_smoothing, max_steps=args.max_steps, sink_limit=args.sink_limit).validate()
+            contact_smoothing=args.contact_smoothing, direction_smoothing=args.direction_smoothing, max_steps=args.max_steps, sink_limit=args.sink_limit).validate()
     except ValueError as exc:
         _flag_error(sub, exc, given)
     return geometry, conditions, solver

@@ -10,10 +10,12 @@ frame sits at r = R(-omega t) (x0, z0) from the axle (eq. 1.9), moves at
 v = V + omega (r_z, -r_x) (eqs. 1.10-1.11), and its attack angle grows as
 beta0 + omega t (eq. 1.12).
 
-Two reformulations avoid trigonometry per segment, with identical values:
+Two reformulations avoid trigonometry per segment, with identical values
+(up to rounding):
 - beta enters the fits only through 2 beta, so the thesis' wrapping of beta
-  into [-pi/2, pi/2] (eq. 1.12) changes nothing; cos/sin(2 beta) follow from
-  cos/sin(2 beta0) and cos/sin(2 omega t) by the angle-addition rule.
+  into [-pi/2, pi/2] (eq. 1.12) changes nothing; the angle-addition rule
+  moves the rotation by 2 omega t onto the fit coefficients, once per call
+  (:func:`rotated_basis`), so segments keep their rest cos/sin(2 beta0).
 - gamma of eq. 1.13 (atan(v_z/v_x), plus pi where v_x >= 0) is the direction
   angle of -v, so cos(gamma) = -v_x/|v| and sin(gamma) = -v_z/|v|.  At |v| = 0
   MATLAB's atan(0/0) is NaN; we take gamma = pi (the v_x >= 0 branch with
@@ -33,128 +35,213 @@ P_WIDTH = 3  # m, out-of-plane width D
 P_DRAWBAR = 4  # N, opposing +x motion (eq. 1.16)
 P_SPRING_MASS = 5  # kg, the rig spring's lift expressed as mass (A.2: Fspring * g)
 P_SMOOTHING = 6  # m/s, ramp width of the solid-wheel contact rule (0 = thesis' step)
-N_PARAMS = 7
+P_DIRECTION_SMOOTHING = 7  # m/s, regularises the force direction at zero velocity (0 = thesis)
+N_PARAMS = 8
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def alpha_from_trig(cos2b, sin2b, cos_g, sin_g, k):
-    """(alpha_x, alpha_z) from cos/sin of 2 beta and of gamma (eqs. 1.3-1.4).
+def fit_basis(coeffs):
+    """Eqs. 1.3-1.4 regrouped as alpha = a0 + a1 c + a2 s + cos(gamma) (a3 + a4 c + a5 s) + sin(gamma) (a6 + a7 c + a8 s).
 
-    ``k`` is the tuple of 24 coefficients from :func:`coefficient_tuple`: A,
-    B, C, D as [m+1, n] row-major, already multiplied by zeta, in N/m^3.  A
-    tuple, not an array, so that the values stay in registers across the
-    caller's segment loop.
+    ``coeffs`` is float64[24] from :meth:`rftcore.media.Medium.kernel_coefficients`:
+    A, B, C, D as [m+1, n] row-major (m = -1, 0, 1; n = 0, 1), times zeta, in
+    N/m^3.  c, s are cos/sin(2 beta).  Expanding cos/sin(2 m beta + n gamma)
+    by the angle-addition rule gives the nine (a0..a8) of alpha_z, then the
+    nine of alpha_x, as one tuple: values, not an array, so that they stay in
+    registers across the segment loop.  A[m=0] multiplies sin(0) = 0 and drops out.
     """
-    # cos/sin of (2 m beta + n gamma) for m = -1, 0, 1 and n = 0, 1.
-    c_m1_0 = cos2b
-    s_m1_0 = -sin2b
-    c_m1_1 = cos2b * cos_g + sin2b * sin_g
-    s_m1_1 = cos2b * sin_g - sin2b * cos_g
-    c_p1_1 = cos2b * cos_g - sin2b * sin_g
-    s_p1_1 = sin2b * cos_g + cos2b * sin_g
-    az = (
-        k[0] * c_m1_0 + k[1] * c_m1_1 + k[2] + k[3] * cos_g + k[4] * cos2b + k[5] * c_p1_1
-        + k[6] * s_m1_0 + k[7] * s_m1_1 + k[9] * sin_g + k[10] * sin2b + k[11] * s_p1_1
-    )
-    ax = (
-        k[12] * c_m1_0 + k[13] * c_m1_1 + k[14] + k[15] * cos_g + k[16] * cos2b + k[17] * c_p1_1
-        + k[18] * s_m1_0 + k[19] * s_m1_1 + k[21] * sin_g + k[22] * sin2b + k[23] * s_p1_1
-    )
-    return ax, az
+    k = coeffs
+    return (k[2], k[0] + k[4], k[10] - k[6], k[3], k[1] + k[5], k[11] - k[7], k[9], k[7] + k[11], k[1] - k[5],
+            k[14], k[12] + k[16], k[22] - k[18], k[15], k[13] + k[17], k[23] - k[19], k[21], k[19] + k[23], k[13] - k[17])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def coefficient_tuple(coeffs):
-    """The float64[24] coefficient vector as a tuple (see :func:`alpha_from_trig`)."""
-    return (coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5], coeffs[6], coeffs[7],
-            coeffs[8], coeffs[9], coeffs[10], coeffs[11], coeffs[12], coeffs[13], coeffs[14], coeffs[15],
-            coeffs[16], coeffs[17], coeffs[18], coeffs[19], coeffs[20], coeffs[21], coeffs[22], coeffs[23])
+def rotated_basis(b, c2, s2):
+    """:func:`fit_basis` for attack angles advanced by an angle w, given cos/sin(2 w) = (c2, s2).
+
+    With cos/sin(2 beta0 + 2 w) = (c c2 - s s2, s c2 + c s2), each pair
+    (a1, a2) becomes (a1 c2 + a2 s2, a2 c2 - a1 s2) on the rest values c, s:
+    the segment loop then needs no per-segment rotation of beta.
+    """
+    return (b[0], b[1] * c2 + b[2] * s2, b[2] * c2 - b[1] * s2,
+            b[3], b[4] * c2 + b[5] * s2, b[5] * c2 - b[4] * s2,
+            b[6], b[7] * c2 + b[8] * s2, b[8] * c2 - b[7] * s2,
+            b[9], b[10] * c2 + b[11] * s2, b[11] * c2 - b[10] * s2,
+            b[12], b[13] * c2 + b[14] * s2, b[14] * c2 - b[13] * s2,
+            b[15], b[16] * c2 + b[17] * s2, b[17] * c2 - b[16] * s2)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def direction_coefficients(b, cos2b, sin2b):
+    """At one attack angle: alpha_z = z0 + z_c cos(gamma) + z_s sin(gamma), the same for alpha_x.
+
+    Returns (z0, z_c, z_s, x0, x_c, x_s) in N/m^3 from a :func:`fit_basis`
+    tuple and cos/sin(2 beta): what is left of eqs. 1.3-1.4 for one segment.
+    """
+    return (b[0] + b[1] * cos2b + b[2] * sin2b, b[3] + b[4] * cos2b + b[5] * sin2b, b[6] + b[7] * cos2b + b[8] * sin2b,
+            b[9] + b[10] * cos2b + b[11] * sin2b, b[12] + b[13] * cos2b + b[14] * sin2b, b[15] + b[16] * cos2b + b[17] * sin2b)
 
 
 @njit(cache=True, error_model="numpy")
 def alpha_grid(beta, gamma, coeffs):
     """alpha_x, alpha_z (N/m^3) at each (beta, gamma) pair of two flat arrays."""
-    k = coefficient_tuple(coeffs)
+    b = fit_basis(coeffs)
     n = beta.shape[0]
     ax = np.empty(n)
     az = np.empty(n)
     for i in range(n):
-        ax[i], az[i] = alpha_from_trig(math.cos(2.0 * beta[i]), math.sin(2.0 * beta[i]), math.cos(gamma[i]), math.sin(gamma[i]), k)
+        k = direction_coefficients(b, math.cos(2.0 * beta[i]), math.sin(2.0 * beta[i]))
+        cos_g = math.cos(gamma[i])
+        sin_g = math.sin(gamma[i])
+        ax[i] = k[3] + k[4] * cos_g + k[5] * sin_g
+        az[i] = k[0] + k[1] * cos_g + k[2] * sin_g
     return ax, az
+
+
+# Chunks of consecutive segments, each with a bounding circle, let the force
+# loop skip whole bars that are clear of the sand (most of a wheel, most of the time).
+CHUNK_MIN = 16  # segments: a chunk ends where the bar ends (direction or length changes) once this long ...
+CHUNK_MAX = 64  # ... and always at this length (curved bodies change direction at every segment)
+
+
+@njit(cache=True, error_model="numpy")
+def segment_chunks(seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len):
+    """Split the segments into chunks: (edges int64[m + 1], bounds float64[m, 4]).
+
+    Chunk q holds segments edges[q] .. edges[q + 1] - 1; bounds[q, :3] is the
+    centre (x, z) and radius of a circle holding all their midpoints, widened
+    by 1e-12 of the coordinates' size so that rounding can never make the
+    test skip a buried midpoint; bounds[q, 3] is 1 where all its segments
+    share one attack angle and length (a straight bar), else 0.
+    """
+    n = seg_x.shape[0]
+    edges = np.empty(n + 1, dtype=np.int64)
+    edges[0] = 0
+    m = 0
+    start = 0
+    for i in range(1, n + 1):
+        size = i - start
+        bar_ends = i < n and (seg_cos2b[i] != seg_cos2b[i - 1] or seg_sin2b[i] != seg_sin2b[i - 1] or seg_len[i] != seg_len[i - 1])
+        if i == n or size >= CHUNK_MAX or (size >= CHUNK_MIN and bar_ends):
+            m += 1
+            edges[m] = i
+            start = i
+    bounds = np.empty((m, 4))
+    for q in range(m):
+        a = edges[q]
+        b = edges[q + 1]
+        cx = 0.5 * (seg_x[a:b].min() + seg_x[a:b].max())
+        cz = 0.5 * (seg_z[a:b].min() + seg_z[a:b].max())
+        radius = 0.0
+        for i in range(a, b):
+            radius = max(radius, math.hypot(seg_x[i] - cx, seg_z[i] - cz))
+        bounds[q, 0] = cx
+        bounds[q, 1] = cz
+        bounds[q, 2] = radius + 1e-12 * (abs(cx) + abs(cz) + radius)
+        straight = True
+        for i in range(a + 1, b):
+            straight = straight and seg_cos2b[i] == seg_cos2b[a] and seg_sin2b[i] == seg_sin2b[a] and seg_len[i] == seg_len[a]
+        bounds[q, 3] = 1.0 if straight else 0.0
+    return edges[:m + 1].copy(), bounds
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"reassoc", "contract"})
+def segment_load(c, s, x, z, normal_x, normal_z, len_width, vx_axle, vz_axle, z_axle, omega, solid, smoothing, direction_smoothing2, k):
+    """(f_x, f_z, torque) of one segment at rest position (x, z), the wheel turned by (c, s) = cos/sin(omega t).
+
+    ``k`` is the segment's :func:`direction_coefficients` tuple and
+    ``len_width`` its length times the width D.  Rotate (eq. 1.9), add the
+    rotation to the axle velocity (eqs. 1.10-1.11), depth clipped at 0
+    (eq. 1.2: no force above the surface), the solid-wheel rule (section 2.2,
+    A.4: force only while the outward normal points into the velocity, or
+    with ``smoothing`` > 0 m/s a share min(1, n.v / smoothing) of it), and
+    f = alpha L_seg W depth (eqs. 1.14-1.15).  ``direction_smoothing2`` (m^2/s^2,
+    0 in the thesis) is added to |v|^2 where v is normalised for gamma.
+    """
+    rx = c * x + s * z
+    rz = -s * x + c * z
+    depth = max(-(z_axle + rz), 0.0)
+    vx = vx_axle + omega * rz
+    vz = vz_axle - omega * rx
+    area_depth = len_width * depth
+    if solid:
+        nv = (c * normal_x + s * normal_z) * vx + (-s * normal_x + c * normal_z) * vz
+        if smoothing > 0.0:
+            area_depth *= min(1.0, max(0.0, nv / smoothing))
+        else:
+            area_depth = area_depth if nv > 0.0 else 0.0  # A.4: (dot(n, v) > 0) multiplies the force
+    speed2 = vx * vx + vz * vz + direction_smoothing2
+    inv_speed = 1.0 / math.sqrt(speed2) if speed2 > 0.0 else 0.0
+    cos_g = -vx * inv_speed if speed2 > 0.0 else -1.0
+    sin_g = -vz * inv_speed
+    fx = (k[3] + k[4] * cos_g + k[5] * sin_g) * area_depth
+    fz = (k[0] + k[1] * cos_g + k[2] * sin_g) * area_depth
+    return fx, fz, rx * fz - rz * fx  # torque: (r x f)_z, A.2
 
 
 # Reassociation lets LLVM vectorise the sums over segments; no finite-math
 # assumptions are made, so NaN and Inf still propagate to the integrator.
 @njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-def wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs):
-    """Total resistive (F_x, F_z) and torque about the axle (z component, CCW positive).
+def wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds,
+                solid, params, coeffs):
+    """Total resistive (F_x, F_z) and torque about the axle (z component, CCW positive): the sum of :func:`segment_load`.
 
-    For each segment: rotate its rest position and normal by omega t (eq. 1.9),
-    add the rotation to the axle velocity (eqs. 1.10-1.11), take the depth
-    clipped at 0 (eq. 1.2: no force above the surface), and for a solid wheel
-    keep the force only while the outward normal points into the velocity
-    (section 2.2, A.4), or with ``smoothing`` > 0 (m/s) a share
-    min(1, n.v / smoothing) of it.  f = alpha L_seg W depth (eqs. 1.14-1.15).
-
-    Two passes: the first finds the buried segments (a cheap test; most of a
-    wheel is above the sand), the second, branch-free, computes their forces.
+    Chunks (:func:`segment_chunks`) whose bounding circle is clear of the sand
+    are skipped; in the others the run from the first to the last buried
+    segment goes through one branch-free (vectorised) loop, where a segment
+    above the surface has depth 0 and so no force.  A straight chunk has one
+    attack angle, so its fit coefficients are taken once.
     """
     omega = params[P_OMEGA]
     width = params[P_WIDTH]
     smoothing = params[P_SMOOTHING]
+    direction_smoothing2 = params[P_DIRECTION_SMOOTHING] ** 2
     vx_axle = state[0]
     vz_axle = state[1]
     z_axle = state[3]
-    k = coefficient_tuple(coeffs)
     c = math.cos(omega * t)
     s = math.sin(omega * t)
-    c2 = c * c - s * s
-    s2 = 2.0 * s * c
+    b = rotated_basis(fit_basis(coeffs), c * c - s * s, 2.0 * s * c)
     fx_tot = 0.0
     fz_tot = 0.0
     torque = 0.0
-    # Pass 1: which segments are below the surface (most of a wheel is above it).
-    n = seg_x.shape[0]
-    buried = np.empty(n, dtype=np.int64)
-    n_buried = 0
-    for i in range(n):
-        if z_axle + (-s * seg_x[i] + c * seg_z[i]) < 0.0:
-            buried[n_buried] = i
-            n_buried += 1
-    # Pass 2: forces on those only.
-    for j in range(n_buried):
-        i = buried[j]
-        rx = c * seg_x[i] + s * seg_z[i]
-        rz = -s * seg_x[i] + c * seg_z[i]
-        depth = max(-(z_axle + rz), 0.0)
-        vx = vx_axle + omega * rz
-        vz = vz_axle - omega * rx
-        area_depth = seg_len[i] * width * depth
-        if solid:
-            nv = (c * seg_nx[i] + s * seg_nz[i]) * vx + (-s * seg_nx[i] + c * seg_nz[i]) * vz
-            if smoothing > 0.0:
-                area_depth *= min(1.0, max(0.0, nv / smoothing))
-            else:
-                area_depth = area_depth if nv > 0.0 else 0.0  # A.4: (dot(n, v) > 0) multiplies the force
-        speed2 = vx * vx + vz * vz
-        inv_speed = 1.0 / math.sqrt(speed2) if speed2 > 0.0 else 0.0
-        cos_g = -vx * inv_speed if speed2 > 0.0 else -1.0
-        sin_g = -vz * inv_speed
-        cos2b = seg_cos2b[i] * c2 - seg_sin2b[i] * s2
-        sin2b = seg_sin2b[i] * c2 + seg_cos2b[i] * s2
-        ax, az = alpha_from_trig(cos2b, sin2b, cos_g, sin_g, k)
-        fx = ax * area_depth
-        fz = az * area_depth
-        fx_tot += fx
-        fz_tot += fz
-        torque += rx * fz - rz * fx  # (r x f)_z, A.2
+    for q in range(chunk_bounds.shape[0]):
+        if z_axle + (-s * chunk_bounds[q, 0] + c * chunk_bounds[q, 1]) >= chunk_bounds[q, 2]:
+            continue  # the whole chunk is above the surface
+        lo = chunk_edges[q]
+        hi = chunk_edges[q + 1]
+        while lo < hi and z_axle + (-s * seg_x[lo] + c * seg_z[lo]) >= 0.0:
+            lo += 1
+        while hi > lo and z_axle + (-s * seg_x[hi - 1] + c * seg_z[hi - 1]) >= 0.0:
+            hi -= 1
+        if lo == hi:
+            continue
+        if chunk_bounds[q, 3] > 0.0:
+            k = direction_coefficients(b, seg_cos2b[lo], seg_sin2b[lo])
+            len_width = seg_len[lo] * width
+            for i in range(lo, hi):
+                fx, fz, tq = segment_load(c, s, seg_x[i], seg_z[i], seg_nx[i], seg_nz[i], len_width, vx_axle, vz_axle, z_axle, omega, solid,
+                                          smoothing, direction_smoothing2, k)
+                fx_tot += fx
+                fz_tot += fz
+                torque += tq
+        else:
+            for i in range(lo, hi):
+                fx, fz, tq = segment_load(c, s, seg_x[i], seg_z[i], seg_nx[i], seg_nz[i], seg_len[i] * width, vx_axle, vz_axle, z_axle, omega,
+                                          solid, smoothing, direction_smoothing2,
+                                          direction_coefficients(b, seg_cos2b[i], seg_sin2b[i]))
+                fx_tot += fx
+                fz_tot += fz
+                torque += tq
     return fx_tot, fz_tot, torque
 
 
 @njit(cache=True, error_model="numpy")
-def wheel_rhs(t, state, out, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs):
+def wheel_rhs(t, state, out, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds,
+              solid, params, coeffs):
     """Time derivative of (v_x, v_z, x, z, E) into ``out`` (eq. 1.16, A.2)."""
-    fx, fz, torque = wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs)
+    fx, fz, torque = wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges,
+                                 chunk_bounds, solid, params, coeffs)
     mass = params[P_MASS]
     g = params[P_GRAVITY]
     out[0] = (fx - params[P_DRAWBAR]) / mass
@@ -179,8 +266,10 @@ def segment_forces(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx
     for i in range(n):
         rx = c * seg_x[i] + s * seg_z[i]
         rz = -s * seg_x[i] + c * seg_z[i]
-        fx, fz, _ = wheel_loads(t, state, seg_x[i:i + 1], seg_z[i:i + 1], seg_cos2b[i:i + 1], seg_sin2b[i:i + 1],
-                                seg_len[i:i + 1], seg_nx[i:i + 1], seg_nz[i:i + 1], solid, params, coeffs)
+        one = slice(i, i + 1)
+        edges, bounds = segment_chunks(seg_x[one], seg_z[one], seg_cos2b[one], seg_sin2b[one], seg_len[one])
+        fx, fz, _ = wheel_loads(t, state, seg_x[one], seg_z[one], seg_cos2b[one], seg_sin2b[one], seg_len[one],
+                                seg_nx[one], seg_nz[one], edges, bounds, solid, params, coeffs)
         out[i, 0] = state[2] + rx
         out[i, 1] = state[3] + rz
         out[i, 2] = state[0] + omega * rz
@@ -194,7 +283,8 @@ def segment_forces(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx
 def loads_along(times, states, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs):
     """F_x, F_z and torque at each (t, state) of a trajectory: float64[n, 3]."""
     out = np.empty((times.shape[0], 3))
+    edges, bounds = segment_chunks(seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len)
     for j in range(times.shape[0]):
         out[j, 0], out[j, 1], out[j, 2] = wheel_loads(times[j], states[j], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len,
-                                                      seg_nx, seg_nz, solid, params, coeffs)
+                                                      seg_nx, seg_nz, edges, bounds, solid, params, coeffs)
     return out

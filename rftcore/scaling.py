@@ -171,8 +171,8 @@ def similar_solver(solver: SolverSettings, factors: ScaleFactors) -> SolverSetti
     """Solver settings of the similar wheel: every dimensional setting mapped by its factor.
 
     duration and max_step scale like time, sink_limit like length, and
-    contact_smoothing (a velocity, m/s) like sqrt(A B): otherwise the ramp of
-    the solid-wheel rule would break the similarity.  ``None`` durations stay
+    contact_smoothing and direction_smoothing (velocities, m/s) like sqrt(A B):
+    otherwise the regularisations would break the similarity.  ``None`` durations stay
     None (turns of the scaled omega are the scaled time).  atol is one number
     for states of different units and cannot be mapped: the law then holds to
     integration accuracy, not bit for bit.
@@ -181,7 +181,8 @@ def similar_solver(solver: SolverSettings, factors: ScaleFactors) -> SolverSetti
     scaled = lambda value, f: None if value is None else value * f  # noqa: E731
     return replace(solver, duration=scaled(solver.duration, factors.time), max_step=scaled(solver.max_step, factors.time),
                    sink_limit=scaled(solver.sink_limit, factors.length),
-                   contact_smoothing=solver.contact_smoothing * factors.velocity)
+                   contact_smoothing=solver.contact_smoothing * factors.velocity,
+                   direction_smoothing=solver.direction_smoothing * factors.velocity)
 
 
 @dataclass(frozen=True)

@@ -76,10 +76,12 @@ DEFAULT_SECTION = {
     "superball_gravity": 9.81,
     "superball_smoothing": 1e-3,
     "superball_turns": 6.0,  # near chi = 1 the v_z crossings are sparse: two turns may not reach crossing 6
-    # tight tolerance of the collapse (exact averaging; atol = rtol * tight_atol_ratio). Four-spoke cost grows
-    # tenfold per decade of rtol and varies 25x between designs: at 1e-6 the slowest default case (theta 240 deg,
-    # drawbar 3.6 N) already takes 2.4e5 steps, 10 s; at 1e-8 that run alone would take about 1000 s.
-    "collapse_tight_rtol_four_spoke": 1e-6,
+    # tight tolerance of the collapse (exact averaging; atol = rtol * tight_atol_ratio). Under the thesis' model a
+    # four-spoke segment passing through zero velocity flips its force direction (a jump the step control must
+    # bracket): at 1e-8 one run can take 1e6 steps. The tight four-spoke pairs therefore take gamma from
+    # v / sqrt(|v|^2 + eps^2), eps scaled by sqrt(A B) for the twin; thesis-tolerance pairs keep the thesis' model.
+    "collapse_tight_rtol_four_spoke": 1e-9,
+    "four_spoke_direction_smoothing": 1e-3,
     "collapse_tight_rtol_superball": 1e-9,
     "tight_atol_ratio": 1e-3,
     # section 2.3.4: open-rim cylinder on ever stiffer beds (zeta_hat x factor); Chapter 3's small cylinder
@@ -179,7 +181,8 @@ def random_cases(sec: dict) -> list[dict]:
             conditions = Conditions(omega=sec["four_spoke_omega_deg_s"] * DEG, mass=m, width=sec["four_spoke_width"],
                                     gravity=g, drawbar=drawbar_fraction * m * g)
             cases.append(dict(k=k, design="four-spoke", parameter=theta, parameter_name="bend_angle", factors=factors,
-                              geometry=geometry, conditions=conditions, smoothing=0.0))
+                              geometry=geometry, conditions=conditions, smoothing=0.0,
+                              direction_smoothing=sec["four_spoke_direction_smoothing"]))
         else:
             lo_c, hi_c = sec["chi"]
             chi = lo_c + u * (hi_c - lo_c)
@@ -188,7 +191,8 @@ def random_cases(sec: dict) -> list[dict]:
             conditions = Conditions(omega=sec["superball_omega"], mass=m, width=sec["superball_width"], gravity=g,
                                     drawbar=drawbar_fraction * m * g)
             cases.append(dict(k=k, design="superball", parameter=chi, parameter_name="chi", factors=factors,
-                              geometry=geometry, conditions=conditions, smoothing=sec["superball_smoothing"]))
+                              geometry=geometry, conditions=conditions, smoothing=sec["superball_smoothing"],
+                              direction_smoothing=0.0))
     return cases
 
 
@@ -203,7 +207,8 @@ def case_solver(case: dict, sec: dict, tolerance: str) -> SolverSettings:
         turns = sec["tight_turns"]
     else:
         rtol = sec["collapse_tight_rtol_superball"]
-    return tight_solver(rtol, rtol * sec["tight_atol_ratio"], turns, contact_smoothing=case["smoothing"])
+    return tight_solver(rtol, rtol * sec["tight_atol_ratio"], turns, contact_smoothing=case["smoothing"],
+                        direction_smoothing=case["direction_smoothing"])
 
 
 def pair_tasks(geometry, conditions, factors, solver) -> tuple[list, callable]:

@@ -17,7 +17,8 @@ from typing import Sequence
 import numpy as np
 
 from rftcore import engine
-from rftcore.forces import N_PARAMS, P_DRAWBAR, P_GRAVITY, P_MASS, P_OMEGA, P_SMOOTHING, P_SPRING_MASS, P_WIDTH
+from rftcore.forces import (N_PARAMS, P_DIRECTION_SMOOTHING, P_DRAWBAR, P_GRAVITY, P_MASS, P_OMEGA, P_SMOOTHING,
+                            P_SPRING_MASS, P_WIDTH)
 from rftcore.geometry import WheelGeometry
 from rftcore.integrator import (N_SOLVER, S_ATOL, S_MAX_STEP, S_MAX_STEPS, S_REFINE, S_RTOL, S_STOP_AFTER, S_T_END,
                                 S_Z_FLOOR)
@@ -99,6 +100,7 @@ class SolverSettings:
     max_steps: int = 2_000_000
     sink_limit: float | None = None
     contact_smoothing: float = 0.0  # m/s; 0 is the thesis' step rule for solid wheels
+    direction_smoothing: float = 0.0  # m/s; gamma from v / sqrt(|v|^2 + this^2); 0 is the thesis
     marker_capacity: int = 4096
 
     def validate(self):
@@ -126,6 +128,7 @@ class SolverSettings:
         if self.sink_limit is not None:
             _finite("sink_limit", self.sink_limit, 0.0, low_open=True, unit="m")
         _finite("contact_smoothing", self.contact_smoothing, 0.0, unit="m/s")
+        _finite("direction_smoothing", self.direction_smoothing, 0.0, unit="m/s")
         if not (isinstance(self.marker_capacity, (int, np.integer)) and self.marker_capacity >= 3):
             raise ValueError(f"marker_capacity = {self.marker_capacity!r}: must be an integer >= 3")
         return self
@@ -190,8 +193,8 @@ def _pack(geometries: Sequence[WheelGeometry], conditions: Sequence[Conditions],
     v_floor = np.zeros(n)
     p_floor = np.zeros(n)
     for i, (g, c) in enumerate(zip(geometries, conditions)):
-        params[i, [P_OMEGA, P_MASS, P_GRAVITY, P_WIDTH, P_DRAWBAR, P_SPRING_MASS, P_SMOOTHING]] = (
-            c.omega, c.mass, c.gravity, c.width, c.drawbar, c.spring_mass, solver.contact_smoothing)
+        params[i, [P_OMEGA, P_MASS, P_GRAVITY, P_WIDTH, P_DRAWBAR, P_SPRING_MASS, P_SMOOTHING, P_DIRECTION_SMOOTHING]] = (
+            c.omega, c.mass, c.gravity, c.width, c.drawbar, c.spring_mass, solver.contact_smoothing, solver.direction_smoothing)
         coeffs[i] = c.medium.kernel_coefficients(c.gravity)
         duration = solver.resolved_duration(c.omega)
         sink = solver.sink_limit if solver.sink_limit is not None else 10.0 * g.outer_radius

@@ -19,8 +19,12 @@ TABLE_1_1 = {
 ORDER_MAG = 1e6  # A.1: N/cm^3 -> N/m^3
 
 
-def alpha_numpy(beta, gamma, gravity=9.81, table=TABLE_1_1):
-    """(alpha_x, alpha_z) in N/m^3, eqs. 1.3-1.4 with zeta = 2.576 g / 9.81 (A.1)."""
+def alpha_numpy(beta, gamma, gravity=9.81, table=TABLE_1_1, gamma_weight=1.0):
+    """(alpha_x, alpha_z) in N/m^3, eqs. 1.3-1.4 with zeta = 2.576 g / 9.81 (A.1).
+
+    ``gamma_weight`` multiplies the n = 1 terms (those linear in cos/sin gamma):
+    the direction smoothing, |v| / sqrt(|v|^2 + eps^2); 1 in the thesis.
+    """
     beta = np.asarray(beta, float)
     gamma = np.asarray(gamma, float)
     scale = 2.576 * (gravity / 9.81) * ORDER_MAG
@@ -29,8 +33,9 @@ def alpha_numpy(beta, gamma, gravity=9.81, table=TABLE_1_1):
     for m in (-1, 0, 1):
         for n in (0, 1):
             arg = 2 * np.pi * (m * beta / np.pi + n * gamma / (2 * np.pi))
-            az = az + table["A"].get((m, n), 0.0) * np.cos(arg) + table["B"].get((m, n), 0.0) * np.sin(arg)
-            ax = ax + table["C"].get((m, n), 0.0) * np.cos(arg) + table["D"].get((m, n), 0.0) * np.sin(arg)
+            w = gamma_weight if n == 1 else 1.0
+            az = az + w * (table["A"].get((m, n), 0.0) * np.cos(arg) + table["B"].get((m, n), 0.0) * np.sin(arg))
+            ax = ax + w * (table["C"].get((m, n), 0.0) * np.cos(arg) + table["D"].get((m, n), 0.0) * np.sin(arg))
     return scale * ax, scale * az
 
 
@@ -49,9 +54,11 @@ def segment_state(t, state, geometry, omega):
     return x, z, vx, vz, beta, gamma
 
 
-def segment_forces_numpy(t, state, geometry, conditions, smoothing=0.0):
+def segment_forces_numpy(t, state, geometry, conditions, smoothing=0.0, direction_smoothing=0.0):
     x, z, vx, vz, beta, gamma = segment_state(t, state, geometry, conditions.omega)
-    ax, az = alpha_numpy(beta, gamma, conditions.gravity)
+    speed = np.hypot(vx, vz)
+    weight = speed / np.sqrt(speed**2 + direction_smoothing**2) if direction_smoothing > 0 else 1.0
+    ax, az = alpha_numpy(beta, gamma, conditions.gravity, gamma_weight=weight)
     ax = ax * conditions.medium.zeta_hat / (2.576 / 9.81)
     az = az * conditions.medium.zeta_hat / (2.576 / 9.81)
     depth = np.where(z <= 0, -z, 0.0)
@@ -67,9 +74,9 @@ def segment_forces_numpy(t, state, geometry, conditions, smoothing=0.0):
     return x, z, fx, fz
 
 
-def rhs_numpy(t, state, geometry, conditions, smoothing=0.0):
+def rhs_numpy(t, state, geometry, conditions, smoothing=0.0, direction_smoothing=0.0):
     """eq. 1.16 / A.2: d/dt (v_x, v_z, x, z, E)."""
-    x, z, fx, fz = segment_forces_numpy(t, state, geometry, conditions, smoothing)
+    x, z, fx, fz = segment_forces_numpy(t, state, geometry, conditions, smoothing, direction_smoothing)
     torque = np.sum((x - state[2]) * fz - (z - state[3]) * fx)
     m, g = conditions.mass, conditions.gravity
     return np.array([

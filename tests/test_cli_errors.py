@@ -56,6 +56,7 @@ CASES = [
     ("simulate", FOUR_SPOKE + ["--periods", "1.5"], "--periods"),
     ("simulate", FOUR_SPOKE + ["--steady-rtol", "1"], "--steady-rtol"),
     ("simulate", FOUR_SPOKE + ["--contact-smoothing", "-1"], "--contact-smoothing"),
+    ("simulate", FOUR_SPOKE + ["--direction-smoothing", "-1e-3"], "--direction-smoothing"),
     ("simulate", FOUR_SPOKE + ["--max-steps", "0"], "--max-steps"),
     ("simulate", FOUR_SPOKE + ["--max-steps", "2e6"], "--max-steps"),
     ("simulate", FOUR_SPOKE + ["--sink-limit", "0"], "--sink-limit"),

@@ -8,21 +8,21 @@ from conftest import DEG
 from reference import rhs_numpy, segment_forces_numpy
 
 from rftcore import Conditions, cylinder, four_spoke, superball, triangle_wheel
-from rftcore.forces import segment_forces, wheel_rhs
+from rftcore.forces import CHUNK_MAX, CHUNK_MIN, segment_chunks, segment_forces, wheel_rhs
 from rftcore.simulate import SolverSettings, _pack
 
 rng = np.random.default_rng(7)
 KERNEL_KEYS = ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")
 
 
-def kernel_args(geometry, conditions, smoothing=0.0):
-    a = _pack([geometry], [conditions], SolverSettings(contact_smoothing=smoothing))
+def kernel_args(geometry, conditions, smoothing=0.0, direction_smoothing=0.0):
+    a = _pack([geometry], [conditions], SolverSettings(contact_smoothing=smoothing, direction_smoothing=direction_smoothing))
     return tuple(a[k] for k in KERNEL_KEYS) + (a["solid"][0], a["params"][0], a["coeffs"][0])
 
 
 def numba_rhs(t, state, args):
     out = np.empty(5)
-    wheel_rhs(t, state, out, *args)
+    wheel_rhs(t, state, out, *args[:7], *segment_chunks(*args[:5]), *args[7:])
     return out
 
 
@@ -46,6 +46,59 @@ def test_rhs_matches_numpy_twin(geometry, conditions):
         ref = rhs_numpy(t, state, geometry, conditions)
         scale = np.array([abs(ref[0]) + 1, abs(ref[1]) + 1, 1, 1, abs(ref[4]) + 1])
         np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12 * scale.max())
+
+
+@pytest.mark.parametrize("geometry, conditions", CASES, ids=lambda v: getattr(v, "design", ""))
+def test_rhs_matches_numpy_twin_at_the_surface(geometry, conditions):
+    """Axle heights where only the lowest few segments touch: the chunk skip must not drop them."""
+    args = kernel_args(geometry, conditions)
+    touching = 0
+    for _ in range(40):
+        t = rng.uniform(0, 20)
+        c, s = math.cos(conditions.omega * t), math.sin(conditions.omega * t)
+        lowest = np.min(-s * geometry.x + c * geometry.z)
+        state = np.array([rng.normal(0, 0.3), rng.normal(0, 0.1), 0.0, -lowest - rng.uniform(0, 0.02) * geometry.outer_radius, 0.0])
+        ours = numba_rhs(t, state, args)
+        ref = rhs_numpy(t, state, geometry, conditions)
+        touching += np.any(segment_forces_numpy(t, state, geometry, conditions)[3] != 0)
+        scale = np.array([abs(ref[0]) + 1, abs(ref[1]) + 1, 1, 1, abs(ref[4]) + 1])
+        np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12 * scale.max())
+    assert touching >= 20
+
+
+@pytest.mark.parametrize("geometry", [c[0] for c in CASES] + [four_spoke(200 * DEG, 0.1, segments_per_bar=7)],
+                         ids=lambda g: g.design)
+def test_segment_chunks_cover_the_wheel_and_bound_their_midpoints(geometry):
+    a = _pack([geometry], [Conditions(omega=1.0, mass=1.0, width=0.1)], SolverSettings())
+    edges, bounds = segment_chunks(*(a[k] for k in KERNEL_KEYS[:5]))
+    sizes = np.diff(edges)
+    assert edges[0] == 0 and edges[-1] == geometry.n_segments and np.all(sizes > 0)
+    assert np.all(sizes <= CHUNK_MAX)
+    assert np.all(sizes[:-1] >= min(CHUNK_MIN, geometry.n_segments))
+    for q in range(len(sizes)):
+        x, z = geometry.x[edges[q]:edges[q + 1]], geometry.z[edges[q]:edges[q + 1]]
+        assert np.all(np.hypot(x - bounds[q, 0], z - bounds[q, 1]) <= bounds[q, 2])
+    if geometry.design in ("four-spoke", "triangle") and geometry.parameters["segments_per_bar"] >= CHUNK_MIN:
+        np.testing.assert_array_equal(sizes, geometry.parameters["segments_per_bar"])  # one chunk per bar
+
+
+@pytest.mark.parametrize("geometry, conditions", CASES[:2] + CASES[3:4], ids=lambda v: getattr(v, "design", ""))
+@pytest.mark.parametrize("eps", [1e-3, 0.05])
+def test_direction_smoothing_matches_numpy_twin(geometry, conditions, eps):
+    """gamma from v / sqrt(|v|^2 + eps^2): the twin weights the terms linear in cos/sin(gamma) by |v| / sqrt(|v|^2 + eps^2)."""
+    args = kernel_args(geometry, conditions, direction_smoothing=eps)
+    plain = kernel_args(geometry, conditions)
+    r = geometry.outer_radius
+    changed = 0
+    for _ in range(20):
+        t = rng.uniform(0, 20)
+        state = np.array([rng.normal(0, 0.1), rng.normal(0, 0.05), 0.0, rng.uniform(-r, 0.5 * r), 0.0])
+        ours = numba_rhs(t, state, args)
+        ref = rhs_numpy(t, state, geometry, conditions, direction_smoothing=eps)
+        scale = np.array([abs(ref[0]) + 1, abs(ref[1]) + 1, 1, 1, abs(ref[4]) + 1])
+        np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12 * scale.max())
+        changed += not np.allclose(ours, numba_rhs(t, state, plain), rtol=1e-9, atol=0)
+    assert changed > 0  # the regularisation does act
 
 
 @pytest.mark.parametrize("smoothing", [1e-3, 0.05])

@@ -37,6 +37,19 @@ def test_four_spoke_collapse_at_thesis_tolerances(k):
     assert err_v < 1e-3 and err_p < 1e-3
 
 
+@pytest.mark.parametrize("k", range(4))
+def test_four_spoke_collapse_at_tight_tolerances(k):
+    """Exact mode at rtol 1e-9; the force direction is regularised (eps = 1e-3 m/s, scaled by sqrt(A B) for the twin):
+    the thesis' direction jump at zero segment velocity costs 1e6 steps per run at this tolerance."""
+    f = ScaleFactors(*rng.uniform(0.3, 3.0, 3))
+    theta = rng.uniform(100, 260) * DEG
+    c = Conditions(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=rng.uniform(-2, 4))
+    solver = SolverSettings(averaging="exact", rtol=1e-9, atol=1e-12, exact_turns=4.0, steady_rtol=0.99,
+                            direction_smoothing=1e-3)
+    err_v, err_p = pair(four_spoke(theta, 0.1), c, f, solver)
+    assert err_v < 1e-8 and err_p < 1e-8
+
+
 @pytest.mark.parametrize("k", range(5))
 def test_superball_collapse_at_tight_tolerances(k):
     f = ScaleFactors(*rng.uniform(0.3, 3.0, 3))

@@ -51,12 +51,14 @@ def test_maps_of_eqs_2_16_2_17_invert():
         back = similar_system(sim.conditions, f.inverse())
         for key in ("omega", "mass", "width", "gravity", "drawbar"):
             assert getattr(back.conditions, key) == pytest.approx(getattr(MARS, key), rel=1e-13)
-        s = SolverSettings(duration=12.0, max_step=0.5, contact_smoothing=1e-3, sink_limit=1.0)
+        s = SolverSettings(duration=12.0, max_step=0.5, contact_smoothing=1e-3, direction_smoothing=2e-3, sink_limit=1.0)
         ss = similar_solver(s, f)
         assert ss.contact_smoothing == pytest.approx(1e-3 * math.sqrt(f.gravity * f.length), rel=1e-14)
+        assert ss.direction_smoothing == pytest.approx(2e-3 * math.sqrt(f.gravity * f.length), rel=1e-14)
         assert ss.duration == pytest.approx(12.0 * math.sqrt(f.length / f.gravity), rel=1e-14)
         rr = similar_solver(ss, f.inverse())
-        assert (rr.duration, rr.max_step, rr.contact_smoothing, rr.sink_limit) == pytest.approx((12.0, 0.5, 1e-3, 1.0), rel=1e-13)
+        assert (rr.duration, rr.max_step, rr.contact_smoothing, rr.direction_smoothing, rr.sink_limit) == pytest.approx(
+            (12.0, 0.5, 1e-3, 2e-3, 1.0), rel=1e-13)
 
 
 def test_trajectory_back_divides_by_the_factor_of_each_unit():

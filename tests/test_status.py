@@ -1,6 +1,11 @@
 """Failed points are NaN plus a status, never an exception; sweeps are deterministic."""
 
+import json
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -69,6 +74,7 @@ def test_sweep_mixes_good_and_failed_points_and_is_thread_independent(wheel):
     ({"rtol": 0.0}, "rtol"), ({"rtol": 1.0}, "rtol"), ({"atol": -1.0}, "atol"), ({"crossings": (6, 3)}, "crossings"),
     ({"averaging": "mean"}, "averaging"), ({"duration": float("nan")}, "duration"), ({"refine": 0}, "refine"),
     ({"steady_rtol": 2.0}, "steady_rtol"), ({"contact_smoothing": -1.0}, "contact_smoothing"),
+    ({"direction_smoothing": float("nan")}, "direction_smoothing"),
 ])
 def test_bad_solver_settings_name_the_field(wheel, kwargs, field):
     with pytest.raises(ValueError, match=field):
@@ -84,3 +90,28 @@ def test_bad_conditions_name_the_field(wheel, kwargs, field):
     bad = Conditions(**{**c.__dict__, **kwargs})
     with pytest.raises(ValueError, match=field):
         simulate(g, bad)
+
+
+_RUN_ONE = """
+import json, math
+from rftcore import Conditions, SolverSettings, four_spoke, simulate, superball
+deg = math.pi / 180
+runs = [simulate(four_spoke(150 * deg, 0.1), Conditions(omega=25 * deg, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)),
+        simulate(superball(1.5, 0.1, 80), Conditions(omega=1.0, mass=5.0, width=0.15), SolverSettings(duration=8.0,
+                 contact_smoothing=1e-3))]
+print(json.dumps([[r.n_steps, r.v_avg.hex(), r.power_avg.hex()] for r in runs]))
+"""
+
+
+def test_compiled_and_cached_kernels_give_identical_numbers(tmp_path):
+    """A fresh compile (first run of a clean clone) and the cached machine code (every later run) agree bit for bit.
+
+    Vectorised, reassociated sums could differ between two compilations of the same source; this catches it.
+    """
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    root = Path(__file__).resolve().parents[1]
+    runs = [subprocess.run([sys.executable, "-c", _RUN_ONE], env=env, cwd=root, capture_output=True, text=True, check=True)
+            for _ in range(2)]
+    fresh, cached = (json.loads(r.stdout) for r in runs)
+    assert fresh == cached
+    assert any((tmp_path / "cache").rglob("*.nbi"))  # the second run did load a cache

@@ -543,7 +543,13 @@ properties:
         exclusiveMinimum: 0
         exclusiveMaximum: 1
         description: 'collapse at tight tolerance: rtol of the four-spoke pairs (docs/scaling.md).'
-        default: 1.0e-06
+        default: 1.0e-09
+      four_spoke_direction_smoothing:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        description: 'collapse at tight tolerance: four-spoke force direction from v / sqrt(|v|^2 + eps^2), eps in m/s, scaled by sqrt(A B) for the twin (docs/scaling.md).'
+        default: 0.001
       collapse_tight_rtol_superball:
         type: number
         exclusiveMinimum: 0
