@@ -13,9 +13,10 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from reference import average_scipy  # noqa: E402  (the NumPy twin of the tests)
+from reference import ORDER_MAG, TABLE_1_1, average_scipy  # noqa: E402  (the NumPy twin of the tests)
 
 from rftcore import Conditions, SolverSettings, four_spoke, sweep  # noqa: E402
 from rftcore import engine  # noqa: E402
@@ -35,6 +36,56 @@ def best_of(fn, repeat):
     return min(times), value
 
 
+def lean_rhs(geometry, conditions):
+    """A hand-optimised NumPy RHS of the same equations, for context beside the tests' literal twin.
+
+    The twin evaluates eqs. 1.3-1.4 as printed (twelve cos/sin of 2 pi (m beta / pi + n gamma / 2 pi) over every
+    segment); this one keeps cos/sin(2 beta_0), rotates them by angle addition, takes gamma's cos/sin from the
+    velocity, and works on the buried segments only: about what a careful NumPy programmer would write.
+    """
+    zeta = 2.576 * conditions.gravity / 9.81 * ORDER_MAG * conditions.medium.zeta_hat / (2.576 / 9.81)
+    coef = {k: {mn: v * zeta for mn, v in table.items()} for k, table in TABLE_1_1.items()}
+    x0, z0, length = geometry.x, geometry.z, geometry.length * conditions.width
+    c2b0, s2b0 = np.cos(2 * geometry.beta), np.sin(2 * geometry.beta)
+    omega, m, g = conditions.omega, conditions.mass, conditions.gravity
+
+    def rhs(t, y):
+        c, s = math.cos(omega * t), math.sin(omega * t)
+        rz = -s * x0 + c * z0
+        buried = y[3] + rz < 0
+        rz = rz[buried]
+        rx = c * x0[buried] + s * z0[buried]
+        depth_area = -(y[3] + rz) * length[buried]
+        vx, vz = y[0] + omega * rz, y[1] - omega * rx
+        speed = np.hypot(vx, vz)
+        cg, sg = -vx / speed, -vz / speed
+        c2, s2 = c * c - s * s, 2 * s * c
+        c2b, s2b = c2b0[buried] * c2 - s2b0[buried] * s2, s2b0[buried] * c2 + c2b0[buried] * s2
+        fx = np.zeros_like(rz)
+        fz = np.zeros_like(rz)
+        for mm, (cm, sm) in {-1: (c2b, -s2b), 0: (1.0, 0.0), 1: (c2b, s2b)}.items():
+            for n, (cn, sn) in {0: (cm, sm), 1: (cm * cg - sm * sg, sm * cg + cm * sg)}.items():
+                fz = fz + coef["A"].get((mm, n), 0.0) * cn + coef["B"].get((mm, n), 0.0) * sn
+                fx = fx + coef["C"].get((mm, n), 0.0) * cn + coef["D"].get((mm, n), 0.0) * sn
+        fx, fz = fx * depth_area, fz * depth_area
+        torque = np.sum(rx * fz - rz * fx)
+        return np.array([(fx.sum() - conditions.drawbar) / m, (fz.sum() - m * g) / m, y[0], y[1], omega * torque])
+    return rhs
+
+
+def average_lean(geometry, conditions, duration):
+    """average_scipy's crossing-3..6 average with :func:`lean_rhs`."""
+    def vz_up(t, y):
+        return y[1]
+    vz_up.direction = 1.0
+    sol = solve_ivp(lean_rhs(geometry, conditions), (0.0, duration), np.zeros(5), method="RK45", rtol=1e-4, atol=1e-7,
+                    events=vz_up)
+    t_ev, y_ev = sol.t_events[0], sol.y_events[0]
+    t_ev, y_ev = t_ev[t_ev > 0], y_ev[t_ev > 0]
+    dt = t_ev[5] - t_ev[2]
+    return (y_ev[5, 2] - y_ev[2, 2]) / dt, (y_ev[5, 4] - y_ev[2, 4]) / dt, sol.nfev
+
+
 def main():
     geometry = four_spoke(150 * DEG, 0.1)
     conditions = Conditions(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)
@@ -43,10 +94,12 @@ def main():
     out = np.empty((1, engine.N_OUT))
     engine.run_points(0, 1, out=out, **args)  # compile / load cache
     sweep(geometry, conditions, solver)
-    t_kernel = t_api = t_scipy = math.inf
+    t_kernel = t_api = t_scipy = t_lean = math.inf
     for _ in range(ROUNDS):
         t, (v_ref, p_ref, nfev) = best_of(lambda: average_scipy(geometry, conditions, DURATION), 1)
         t_scipy = min(t_scipy, t)
+        t, (v_lean, p_lean, nfev_lean) = best_of(lambda: average_lean(geometry, conditions, DURATION), 1)
+        t_lean = min(t_lean, t)
         t_kernel = min(t_kernel, best_of(lambda: engine.run_points(0, 1, out=out, **args), 10)[0])
         t_api = min(t_api, best_of(lambda: sweep(geometry, conditions, solver), 3)[0])
     v_ours, p_ours, n_rhs = out[0, engine.O_V_AVG], out[0, engine.O_POWER_AVG], out[0, engine.O_N_RHS]
@@ -56,6 +109,9 @@ def main():
     rel = max(abs(v_ours / v_ref - 1), abs(p_ours / p_ref - 1))
     print(f"agreement: max relative difference {rel:.2e} ({'ok' if rel < 1e-3 else 'FAIL'} at 0.1%)")
     print(f"speed-up (wall, same answer): {t_scipy / t_kernel:.0f}x   per RHS call: {(t_scipy / nfev) / (t_kernel / n_rhs):.0f}x")
+    rel_lean = max(abs(v_lean / v_ref - 1), abs(p_lean / p_ref - 1))
+    print(f"context: hand-optimised NumPy RHS  v = {v_lean:.6f}  P = {p_lean:.5f}  {t_lean * 1e3:.2f} ms, {nfev_lean} RHS calls "
+          f"(agrees with the twin to {rel_lean:.1e}): rftcore is {t_lean / t_kernel:.0f}x faster")
     print(f"ns per segment evaluation: {t_kernel / (n_rhs * geometry.n_segments) * 1e9:.2f} "
           f"({geometry.n_segments} segments, integrator overhead included)")
     # a batch: 64 bend angles on all threads
