@@ -5,6 +5,7 @@ rule engine_check:
         md="results/engine/table_2_4.md",
     params:
         version=ENGINE_VERSION,
+        git=GIT_REVISION,
     log:
         "results/logs/engine_check.log",
     threads: 1

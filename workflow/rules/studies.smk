@@ -8,6 +8,7 @@ rule stress_maps:
     params:
         section=lambda w: json.dumps(config["stress_maps"], sort_keys=True),
         version=ENGINE_VERSION,
+        git=GIT_REVISION,
     log:
         "results/logs/stress_maps.log",
     run:
