@@ -39,7 +39,7 @@ import xarray as xr
 
 from rftcore import __version__
 from rftcore.geometry import WheelGeometry, cylinder, four_spoke
-from rftcore.io import write_netcdf, write_text
+from rftcore.io import csv_text, format_value, markdown_table, write_netcdf, write_text
 from rftcore.media import GENERIC_SAND, THESIS_ZETA_HAT, Medium
 from rftcore.scaling import ScaleFactors
 from rftcore.simulate import Conditions, SolverSettings, sweep
@@ -559,16 +559,8 @@ def metrics_rows(wheels, at_points, measured, fits) -> list[dict]:
     return rows
 
 
-def _fmt(value) -> str:
-    if isinstance(value, float):
-        return "nan" if not math.isfinite(value) else f"{value:.4g}"
-    return str(value)
-
-
 def metrics_csv(rows) -> str:
-    lines = [",".join(METRIC_COLUMNS)]
-    lines += [",".join(_fmt(r[c]) for c in METRIC_COLUMNS) for r in rows]
-    return "\n".join(lines) + "\n"
+    return csv_text(METRIC_COLUMNS, rows)
 
 
 def metrics_markdown(rows, collapse: dict, fits: dict, model_collapse: dict, treatments: list | None) -> str:
@@ -576,30 +568,29 @@ def metrics_markdown(rows, collapse: dict, fits: dict, model_collapse: dict, tre
             "P RMSE [W]", "P bias [W]", "P within", "P meas. below"]
     keys = ["wheel", "model", "role", "zeta_hat", "n_predicted", "v_rmse_mm_per_s", "v_bias_mm_per_s", "v_within_spread",
             "v_share_measured_above", "p_rmse_W", "p_bias_W", "p_within_spread", "p_share_measured_below"]
+    f = format_value
     out = ["# Chapter 3 experiments: RFT predictions against Tables 3.5-3.6", "",
            "bias = mean(measured - predicted) (positive: measurements above the prediction); \"within\": share of points whose",
            "measured mean lies within its printed spread of the prediction; \"meas. above/below\": share of points with the",
-           "measured velocity above / measured power below the prediction (the thesis' observation, sections 3.2.1, 3.3.1).", "",
-           "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    out += ["| " + " | ".join(_fmt(r[k]) for k in keys) + " |" for r in rows]
-    out += ["", "## Fitted sand scale factor", "",
-            "| mass model | multiplier k | zeta_hat | objective (fit) | objective at thesis zeta | sweeps |", "|---|---|---|---|---|---|"]
-    out += [f"| {n} | {f.multiplier:.4g} | {f.zeta_hat:.4g} | {f.objective:.4g} | {f.objective_at_thesis_zeta:.4g} | {f.n_evaluations} |"
-            for n, f in fits.items()]
+           "measured velocity above / measured power below the prediction (the thesis' observation, sections 3.2.1, 3.3.1).", ""]
+    out += markdown_table(head, [[r[k] for k in keys] for r in rows], spec=".4g")
+    out += ["", "## Fitted sand scale factor", ""]
+    out += markdown_table(["mass model", "multiplier k", "zeta_hat", "objective (fit)", "objective at thesis zeta", "sweeps"],
+                          [[n, fit.multiplier, fit.zeta_hat, fit.objective, fit.objective_at_thesis_zeta, fit.n_evaluations]
+                           for n, fit in fits.items()], spec=".4g")
     out += ["", "## Scaled comparison (small wheel mapped with A = 1, B = 1.2, C = 1.44; eqs. 2.13-2.15)", "",
-            "Measured: scaled small minus large, matched by row (15 pairs).", "",
-            "| quantity | RMS | mean | within combined spread |", "|---|---|---|---|",
-            f"| velocity [mm/s] | {collapse['v_rms'] * 1e3:.3g} | {collapse['v_bias'] * 1e3:.3g} | {collapse['v_within']:.3g} |",
-            f"| power [W] | {collapse['p_rms']:.3g} | {collapse['p_bias']:.3g} | {collapse['p_within']:.3g} |", "",
-            "Predicted lines: max |scaled small / large - 1| over the lines (the thesis model obeys the law; the spring does not scale).", "",
-            "| model | velocity | power |", "|---|---|---|"]
-    out += [f"| {m} | {v:.3g} | {p:.3g} |" for m, (v, p) in model_collapse.items()]
+            "Measured: scaled small minus large, matched by row (15 pairs).", ""]
+    out += markdown_table(["quantity", "RMS", "mean", "within combined spread"],
+                          [["velocity [mm/s]", collapse["v_rms"] * 1e3, collapse["v_bias"] * 1e3, collapse["v_within"]],
+                           ["power [W]", collapse["p_rms"], collapse["p_bias"], collapse["p_within"]]], spec=".3g")
+    out += ["", "Predicted lines: max |scaled small / large - 1| over the lines (the thesis model obeys the law; the spring does not scale).", ""]
+    out += markdown_table(["model", "velocity", "power"], [[m, v, p] for m, (v, p) in model_collapse.items()], spec=".3g")
     if treatments:
-        out += ["", "## Cylinder contact treatments (small cylinder, 54 N, drawbar 0; mean over the second half of two turns)", "",
-                "| treatment | integration | t reached [s] | v [mm/s] | P [W] | axle v_z [mm/s] | no-slip speed [mm/s] |",
-                "|---|---|---|---|---|---|---|"]
-        out += [f"| {r['treatment']} | {r['integration_status']} | {r['t_reached']:.3g} | {r['v'] * 1e3:.4g} | {r['power']:.4g} | "
-                f"{r['axle_vz_second_half'] * 1e3:.3g} | {r['no_slip_speed'] * 1e3:.4g} |" for r in treatments]
+        out += ["", "## Cylinder contact treatments (small cylinder, 54 N, drawbar 0; mean over the second half of two turns)", ""]
+        out += markdown_table(
+            ["treatment", "integration", "t reached [s]", "v [mm/s]", "P [W]", "axle v_z [mm/s]", "no-slip speed [mm/s]"],
+            [[r["treatment"], r["integration_status"], f(r["t_reached"], ".3g"), f(r["v"] * 1e3, ".4g"), f(r["power"], ".4g"),
+              f(r["axle_vz_second_half"] * 1e3, ".3g"), f(r["no_slip_speed"] * 1e3, ".4g")] for r in treatments])
     return "\n".join(out) + "\n"
 
 

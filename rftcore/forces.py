@@ -48,7 +48,7 @@ def fit_basis(coeffs):
     N/m^3.  c, s are cos/sin(2 beta).  Expanding cos/sin(2 m beta + n gamma)
     by the angle-addition rule gives the nine (a0..a8) of alpha_z, then the
     nine of alpha_x, as one tuple: values, not an array, so that they stay in
-    registers across the segment loop.  A[m=0] multiplies sin(0) = 0 and drops out.
+    registers across the segment loop.  B and D at m = n = 0 multiply sin(0) = 0 and drop out.
     """
     k = coeffs
     return (k[2], k[0] + k[4], k[10] - k[6], k[3], k[1] + k[5], k[11] - k[7], k[9], k[7] + k[11], k[1] - k[5],
@@ -82,6 +82,12 @@ def direction_coefficients(b, cos2b, sin2b):
             b[9] + b[10] * cos2b + b[11] * sin2b, b[12] + b[13] * cos2b + b[14] * sin2b, b[15] + b[16] * cos2b + b[17] * sin2b)
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def alpha_from_direction(k, cos_g, sin_g):
+    """(alpha_x, alpha_z) from a :func:`direction_coefficients` tuple and cos/sin(gamma)."""
+    return k[3] + k[4] * cos_g + k[5] * sin_g, k[0] + k[1] * cos_g + k[2] * sin_g
+
+
 @njit(cache=True, error_model="numpy")
 def alpha_grid(beta, gamma, coeffs):
     """alpha_x, alpha_z (N/m^3) at each (beta, gamma) pair of two flat arrays."""
@@ -91,10 +97,7 @@ def alpha_grid(beta, gamma, coeffs):
     az = np.empty(n)
     for i in range(n):
         k = direction_coefficients(b, math.cos(2.0 * beta[i]), math.sin(2.0 * beta[i]))
-        cos_g = math.cos(gamma[i])
-        sin_g = math.sin(gamma[i])
-        ax[i] = k[3] + k[4] * cos_g + k[5] * sin_g
-        az[i] = k[0] + k[1] * cos_g + k[2] * sin_g
+        ax[i], az[i] = alpha_from_direction(k, math.cos(gamma[i]), math.sin(gamma[i]))
     return ax, az
 
 
@@ -146,7 +149,8 @@ def segment_chunks(seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len):
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"reassoc", "contract"})
-def segment_load(c, s, x, z, normal_x, normal_z, len_width, vx_axle, vz_axle, z_axle, omega, solid, smoothing, direction_smoothing2, k):
+def segment_load(c, s, x, z, normal_x, normal_z, len_width, vx_axle, vz_axle, z_axle, omega, solid, smoothing,
+                 direction_smoothing2, k):
     """(f_x, f_z, torque) of one segment at rest position (x, z), the wheel turned by (c, s) = cos/sin(omega t).
 
     ``k`` is the segment's :func:`direction_coefficients` tuple and
@@ -174,8 +178,9 @@ def segment_load(c, s, x, z, normal_x, normal_z, len_width, vx_axle, vz_axle, z_
     inv_speed = 1.0 / math.sqrt(speed2) if speed2 > 0.0 else 0.0
     cos_g = -vx * inv_speed if speed2 > 0.0 else -1.0
     sin_g = -vz * inv_speed
-    fx = (k[3] + k[4] * cos_g + k[5] * sin_g) * area_depth
-    fz = (k[0] + k[1] * cos_g + k[2] * sin_g) * area_depth
+    ax, az = alpha_from_direction(k, cos_g, sin_g)
+    fx = ax * area_depth
+    fz = az * area_depth
     return fx, fz, rx * fz - rz * fx  # torque: (r x f)_z, A.2
 
 
@@ -220,15 +225,15 @@ def wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, s
             k = direction_coefficients(b, seg_cos2b[lo], seg_sin2b[lo])
             len_width = seg_len[lo] * width
             for i in range(lo, hi):
-                fx, fz, tq = segment_load(c, s, seg_x[i], seg_z[i], seg_nx[i], seg_nz[i], len_width, vx_axle, vz_axle, z_axle, omega, solid,
-                                          smoothing, direction_smoothing2, k)
+                fx, fz, tq = segment_load(c, s, seg_x[i], seg_z[i], seg_nx[i], seg_nz[i], len_width, vx_axle, vz_axle,
+                                          z_axle, omega, solid, smoothing, direction_smoothing2, k)
                 fx_tot += fx
                 fz_tot += fz
                 torque += tq
         else:
             for i in range(lo, hi):
-                fx, fz, tq = segment_load(c, s, seg_x[i], seg_z[i], seg_nx[i], seg_nz[i], seg_len[i] * width, vx_axle, vz_axle, z_axle, omega,
-                                          solid, smoothing, direction_smoothing2,
+                fx, fz, tq = segment_load(c, s, seg_x[i], seg_z[i], seg_nx[i], seg_nz[i], seg_len[i] * width, vx_axle,
+                                          vz_axle, z_axle, omega, solid, smoothing, direction_smoothing2,
                                           direction_coefficients(b, seg_cos2b[i], seg_sin2b[i]))
                 fx_tot += fx
                 fz_tot += fz

@@ -187,7 +187,8 @@ def integrate(y0, solver, body_x, body_z, seg_x, seg_z, seg_cos2b, seg_sin2b, se
     t = 0.0
     n_rhs = 1
     chunk_edges, chunk_bounds = segment_chunks(seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len)
-    wheel_rhs(t, y, K[0], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds, solid, params, coeffs)
+    wheel_rhs(t, y, K[0], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz,
+              chunk_edges, chunk_bounds, solid, params, coeffs)
 
     # Output stream state: the previous output point (t, v_z, x, z, E, depth) and running integrals.
     n_traj = 0
@@ -234,26 +235,32 @@ def integrate(y0, solver, body_x, body_z, seg_x, seg_z, seg_cos2b, seg_sin2b, se
                 return _BUDGET, n_lin, n_ev, n_traj, n_steps, n_rhs, t
             for i in range(n_state):
                 ystage[i] = y[i] + h * (_A21 * K[0, i])
-            wheel_rhs(t + _C2 * h, ystage, K[1], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds, solid, params, coeffs)
+            wheel_rhs(t + _C2 * h, ystage, K[1], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz,
+                      chunk_edges, chunk_bounds, solid, params, coeffs)
             for i in range(n_state):
                 ystage[i] = y[i] + h * (_A31 * K[0, i] + _A32 * K[1, i])
-            wheel_rhs(t + _C3 * h, ystage, K[2], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds, solid, params, coeffs)
+            wheel_rhs(t + _C3 * h, ystage, K[2], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz,
+                      chunk_edges, chunk_bounds, solid, params, coeffs)
             for i in range(n_state):
                 ystage[i] = y[i] + h * (_A41 * K[0, i] + _A42 * K[1, i] + _A43 * K[2, i])
-            wheel_rhs(t + _C4 * h, ystage, K[3], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds, solid, params, coeffs)
+            wheel_rhs(t + _C4 * h, ystage, K[3], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz,
+                      chunk_edges, chunk_bounds, solid, params, coeffs)
             for i in range(n_state):
                 ystage[i] = y[i] + h * (_A51 * K[0, i] + _A52 * K[1, i] + _A53 * K[2, i] + _A54 * K[3, i])
-            wheel_rhs(t + _C5 * h, ystage, K[4], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds, solid, params, coeffs)
+            wheel_rhs(t + _C5 * h, ystage, K[4], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz,
+                      chunk_edges, chunk_bounds, solid, params, coeffs)
             for i in range(n_state):
                 ystage[i] = y[i] + h * (_A61 * K[0, i] + _A62 * K[1, i] + _A63 * K[2, i] + _A64 * K[3, i] + _A65 * K[4, i])
-            wheel_rhs(t + h, ystage, K[5], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds, solid, params, coeffs)
+            wheel_rhs(t + h, ystage, K[5], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz,
+                      chunk_edges, chunk_bounds, solid, params, coeffs)
             for i in range(n_state):
                 ynew[i] = y[i] + h * (_B1 * K[0, i] + _B3 * K[2, i] + _B4 * K[3, i] + _B5 * K[4, i] + _B6 * K[5, i])
             tnew = t + h
             if done:
                 tnew = t_end
             h = tnew - t  # purify h, as ode45 does (after the stages, before f(tnew, ynew))
-            wheel_rhs(tnew, ynew, K[6], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, chunk_edges, chunk_bounds, solid, params, coeffs)
+            wheel_rhs(tnew, ynew, K[6], seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz,
+                      chunk_edges, chunk_bounds, solid, params, coeffs)
             n_rhs += 6
 
             err = 0.0

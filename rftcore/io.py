@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
+import numpy as np
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -39,29 +41,42 @@ def write_log(path, text: str):
         write_text(path, text)
 
 
-def _cell(value, fmt: str) -> str:
-    if isinstance(value, float):
-        return "" if value != value else format(value, fmt)  # NaN -> empty cell
+def format_value(value, spec: str = ".6g", nan: str = "nan") -> str:
+    """A table cell: a float by ``spec`` (NaN and None as ``nan``), anything else by ``str``."""
+    if value is None or (isinstance(value, (float, np.floating)) and math.isnan(value)):
+        return nan
+    if isinstance(value, (float, np.floating)):
+        return format(float(value), spec)
     return str(value)
+
+
+def markdown_table(columns, rows, spec: str = ".6g", nan: str = "nan") -> list[str]:
+    """The lines of a Markdown table: header cells, then rows of cells (strings as given, numbers by :func:`format_value`)."""
+    cells = [[c if isinstance(c, str) else format_value(c, spec, nan) for c in row] for row in rows]
+    return ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)] + ["| " + " | ".join(r) + " |" for r in cells]
+
+
+def csv_text(columns, rows: list[dict]) -> str:
+    """Dict rows as CSV text, full precision (Python's repr of floats)."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(columns), lineterminator="\n", extrasaction="ignore")
+    writer.writeheader()
+    writer.writerows(rows)
+    return buf.getvalue()
 
 
 def write_table(rows: list[dict], csv_path=None, md_path=None, fmt: str = ".6g"):
     """Write dict rows (same keys) as CSV (full precision) and/or a Markdown table (``fmt`` for floats)."""
-    import csv
-    import io
-
     if not rows:
         raise ValueError("write_table: no rows")
     columns = list(rows[0])
     if csv_path is not None:
-        buf = io.StringIO()
-        writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-        write_text(csv_path, buf.getvalue())
+        write_text(csv_path, csv_text(columns, rows))
     if md_path is not None:
-        lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-        lines += ["| " + " | ".join(_cell(r[c], fmt) for c in columns) + " |" for r in rows]
+        lines = markdown_table(columns, [[r[c] for c in columns] for r in rows], spec=fmt, nan="")  # NaN -> empty cell
         write_text(md_path, "\n".join(lines) + "\n")
 
 

@@ -34,7 +34,7 @@ from rftcore import __version__
 from rftcore.checks import EXACT_SCALE_A, SCALE_A, SCALE_B, SCALE_C, table_2_3_rows, table_2_3_wheels, table_2_4_check
 from rftcore.experiments import open_rim_cylinder
 from rftcore.geometry import four_spoke, superball
-from rftcore.io import write_log, write_netcdf, write_table, write_text
+from rftcore.io import format_value, markdown_table, write_log, write_netcdf, write_table, write_text
 from rftcore.media import GENERIC_SAND
 from rftcore.plotting import new_figure, save_figure
 from rftcore.scaling import ScaleFactors, SimilarPair, dimensionless_groups, similar_conditions, similar_system
@@ -531,38 +531,29 @@ def scaling_dataset(pair_rows: list[dict], cylinder_rows: list[dict], traj: xr.D
 # --------------------------------------------------------------------------- driver
 
 
-def _fmt(x, spec=".3g"):
-    return "nan" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
-
-
 def _summary(t23, t24, collapse, cylinder_rows, traj, sec, timings) -> str:
+    f = format_value
     lines = ["# Scaling study (thesis section 2.3): headline numbers", ""]
-    lines.append("## Table 2.4 (Mars 0.1 m four-spoke at 3.71 m/s^2, Earth twin B = 5, C = 8)")
-    lines.append("")
-    lines.append("| settings | A | quantity | Mars | expected Earth | Earth | Earth / expected - 1 | thesis: exp. / Earth |")
-    lines.append("|---|---|---|---|---|---|---|---|")
-    for r in t24:
-        lines.append(f"| {r['settings']} | {r['A']:.10g} | {r['quantity']} | {r['mars']:.7g} | {r['expected_earth']:.7g} | "
-                     f"{r['earth']:.7g} | {r['scaling_rel_error']:.2e} | {r['thesis_expected_earth']:g} / {r['thesis_earth']:g} |")
+    lines += ["## Table 2.4 (Mars 0.1 m four-spoke at 3.71 m/s^2, Earth twin B = 5, C = 8)", ""]
+    lines += markdown_table(
+        ["settings", "A", "quantity", "Mars", "expected Earth", "Earth", "Earth / expected - 1", "thesis: exp. / Earth"],
+        [[r["settings"], f(r["A"], ".10g"), r["quantity"], f(r["mars"], ".7g"), f(r["expected_earth"], ".7g"), f(r["earth"], ".7g"),
+          f(r["scaling_rel_error"], ".2e"), f"{r['thesis_expected_earth']:g} / {r['thesis_earth']:g}"] for r in t24])
     lines += ["", "## Collapse test (eqs. 2.14-2.15 for random A, B, C and designs)", ""]
-    lines.append("| tolerance | design | rtol | pairs ok | max abs v error | max abs P error |")
-    lines.append("|---|---|---|---|---|---|")
-    for r in collapse:
-        lines.append(f"| {r['tolerance']} | {r['design']} | {r['rtol']} | {r['n_ok']}/{r['n_pairs']} | "
-                     f"{_fmt(r['max_abs_v_rel_error'], '.2e')} | {_fmt(r['max_abs_power_rel_error'], '.2e')} |")
+    lines += markdown_table(
+        ["tolerance", "design", "rtol", "pairs ok", "max abs v error", "max abs P error"],
+        [[r["tolerance"], r["design"], str(r["rtol"]), f"{r['n_ok']}/{r['n_pairs']}", f(r["max_abs_v_rel_error"], ".2e"),
+          f(r["max_abs_power_rel_error"], ".2e")] for r in collapse])
     lines += ["", "## Section 2.3.4: open-rim cylinder on ever stiffer beds", ""]
-    lines.append("| zeta x | v/(omega R) | slip | P [W] | P/(m g omega R) | sinkage [m] | twin v err | twin P err | status |")
-    lines.append("|---|---|---|---|---|---|---|---|---|")
-    for r in cylinder_rows:
-        lines.append(f"| {r['zeta_factor']:g} | {_fmt(r['v_over_omega_R'], '.6f')} | {_fmt(r['slip'], '.3e')} | "
-                     f"{_fmt(r['power_W'], '.4g')} | {_fmt(r['power_over_m_g_omega_R'], '.4g')} | {_fmt(r['sinkage_m'], '.3e')} | "
-                     f"{_fmt(r['v_rel_error'], '.1e')} | {_fmt(r['power_rel_error'], '.1e')} | {r['status_base']}/{r['status_twin']} |")
+    lines += markdown_table(
+        ["zeta x", "v/(omega R)", "slip", "P [W]", "P/(m g omega R)", "sinkage [m]", "twin v err", "twin P err", "status"],
+        [[f(r["zeta_factor"], "g"), f(r["v_over_omega_R"], ".6f"), f(r["slip"], ".3e"), f(r["power_W"], ".4g"),
+          f(r["power_over_m_g_omega_R"], ".4g"), f(r["sinkage_m"], ".3e"), f(r["v_rel_error"], ".1e"), f(r["power_rel_error"], ".1e"),
+          f"{r['status_base']}/{r['status_twin']}"] for r in cylinder_rows])
     lines += ["", "## Figs. 2-14/2-15: Earth trajectory mapped back (eqs. 2.16-2.17) minus Mars, max abs", ""]
-    lines.append("| variant | x [m] | z [m] | v_x [m/s] | v_z [m/s] |")
-    lines.append("|---|---|---|---|---|")
-    for i, name in enumerate(traj["variant"].values):
-        d = [float(np.max(np.abs(traj[f"diff_{k}"].values[i]))) for k in ("x", "z", "v_x", "v_z")]
-        lines.append(f"| {name} | " + " | ".join(f"{x:.2e}" for x in d) + " |")
+    diffs = [[name] + [float(np.max(np.abs(traj[f"diff_{k}"].values[i]))) for k in ("x", "z", "v_x", "v_z")]
+             for i, name in enumerate(traj["variant"].values)]
+    lines += markdown_table(["variant", "x [m]", "z [m]", "v_x [m/s]", "v_z [m/s]"], diffs, spec=".2e")
     scale = {k: float(np.max(np.abs(traj[f"mars_{k}"].values[0]))) for k in ("x", "z", "v_x", "v_z")}
     lines.append("")
     lines.append("Signal scale (max abs, Mars): " + ", ".join(f"{k} {v:.3g}" for k, v in scale.items()) + ".")

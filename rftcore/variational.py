@@ -50,7 +50,7 @@ from scipy.optimize import brentq, minimize, minimize_scalar
 from rftcore import __version__
 from rftcore.forces import N_PARAMS, P_WIDTH, segment_forces
 from rftcore.geometry import _check_positive, triangle_wheel
-from rftcore.io import write_netcdf, write_table, write_text
+from rftcore.io import markdown_table, write_netcdf, write_table, write_text
 from rftcore.media import EARTH_GRAVITY, GENERIC_SAND, Medium
 
 MEASURES = ("dz", "ds")
@@ -705,11 +705,10 @@ def summary_markdown(rows, curves: xr.Dataset, pulled: xr.Dataset) -> str:
         f"{curves.attrs['objective']}, slope bound |psi'| <= {curves.attrs['max_slope']:g}; triangle width "
         f"{pulled.attrs['width']:.4g} m. Fractions of the height. See docs/variational.md.",
         "",
-        "| quantity | solver | measure | ours | thesis | ours - thesis |",
-        "| --- | --- | --- | ---: | ---: | ---: |",
     ]
-    for r in rows:
-        lines.append(f"| {r['quantity']} | {r['solver']} | {r['measure']} | {r['ours']:.4f} | {r['thesis']:.2f} | {r['difference']:+.4f} |")
+    lines += markdown_table(["quantity", "solver", "measure", "ours", "thesis", "ours - thesis"],
+                            [[r["quantity"], r["solver"], r["measure"], f"{r['ours']:.4f}", f"{r['thesis']:.2f}",
+                              f"{r['difference']:+.4f}"] for r in rows])
     bound = [f"{s} {m}: {curves.attrs[f'bound_fraction_{s}_{m}']:.3f}" for s in SOLVERS for m in MEASURES]
     lines += ["", "Share of the depth where the slope bound is active (the ds optimum exists only with a bound): "
               + ", ".join(bound) + "."]
