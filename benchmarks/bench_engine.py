@@ -43,7 +43,7 @@ def lean_rhs(geometry, conditions):
     segment); this one keeps cos/sin(2 beta_0), rotates them by angle addition, takes gamma's cos/sin from the
     velocity, and works on the buried segments only: about what a careful NumPy programmer would write.
     """
-    zeta = 2.576 * conditions.gravity / 9.81 * ORDER_MAG * conditions.medium.zeta_hat / (2.576 / 9.81)
+    zeta = conditions.medium.zeta_hat * conditions.gravity * ORDER_MAG  # eq. 2.9 (rho = 1), N/m^3 per Table 1.1 unit
     coef = {k: {mn: v * zeta for mn, v in table.items()} for k, table in TABLE_1_1.items()}
     x0, z0, length = geometry.x, geometry.z, geometry.length * conditions.width
     c2b0, s2b0 = np.cos(2 * geometry.beta), np.sin(2 * geometry.beta)

@@ -77,6 +77,16 @@ def _check_choice(name, value, choices):
         raise ValueError(f"{name} = {value!r}: must be one of {tuple(choices)}")
 
 
+def _check_curve_problem(height, tread_width, max_slope, measure, n_cells, min_cells):
+    """The inputs both optimum-curve solvers share, checked before any compute."""
+    _check_positive("height", height)
+    _check_positive("tread_width", tread_width)
+    _check_positive("max_slope", max_slope)
+    _check_choice("measure", measure, MEASURES)
+    if not (isinstance(n_cells, (int, np.integer)) and n_cells >= min_cells):
+        raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= {min_cells}")
+
+
 # ---------------------------------------------------------------------------------------------
 # alpha_x at gamma = 0 as a function of the slope psi'
 # ---------------------------------------------------------------------------------------------
@@ -299,12 +309,7 @@ def euler_lagrange_curve(height: float = DEFAULT_HEIGHT, tread_width: float = DE
     (N), or with ``force_target=None`` the F_x / tau maximiser (lambda = tau / F_x).
     lambda is a node of the z grid, so the corner is exact.
     """
-    _check_positive("height", height)
-    _check_positive("tread_width", tread_width)
-    _check_positive("max_slope", max_slope)
-    _check_choice("measure", measure, MEASURES)
-    if not (isinstance(n_cells, (int, np.integer)) and n_cells >= 4):
-        raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 4")
+    _check_curve_problem(height, tread_width, max_slope, measure, n_cells, min_cells=4)
     drag = pulled_drag(medium, gravity, beta_convention)
     c = 0.0  # natural boundary condition at the free lower end
     base = np.linspace(0.0, height, n_cells + 1)
@@ -372,12 +377,7 @@ def direct_curve(height: float = DEFAULT_HEIGHT, tread_width: float = DEFAULT_TR
     bound besides its interior one), so the optimiser starts from straight
     curves of each of ``initial_slopes`` and the best converged result is kept.
     """
-    _check_positive("height", height)
-    _check_positive("tread_width", tread_width)
-    _check_positive("max_slope", max_slope)
-    _check_choice("measure", measure, MEASURES)
-    if not (isinstance(n_cells, (int, np.integer)) and n_cells >= 2):
-        raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 2")
+    _check_curve_problem(height, tread_width, max_slope, measure, n_cells, min_cells=2)
     drag = pulled_drag(medium, gravity, beta_convention)
     z = np.linspace(0.0, height, n_cells + 1)
     # Dimensionless weights: F / (D a0 H^2) = sum g_i a_i, tau / (D a0 H^3) = sum g_i b_i.
