@@ -1,13 +1,13 @@
 # Two entry points on a fresh machine with Python 3.11:
 #   make reproduce   set up .venv and run the full workflow (snakemake -c2)
-#   make test        set up .venv and run the test suite
+#   make test        set up .venv, check lint, format and the import layers, run the test suite
 PYTHON ?= python3.11
 VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 
-.PHONY: reproduce test venv benchmark clean
+.PHONY: reproduce test lint venv benchmark clean
 
 $(BIN)/python:
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "error: $(PYTHON) not found (set PYTHON=...)"; exit 1; }
@@ -23,7 +23,12 @@ venv: $(VENV)/.installed
 reproduce: venv
 	$(BIN)/snakemake -c$(CORES)
 
-test: venv
+lint: venv
+	$(BIN)/ruff check rftcore tests benchmarks
+	$(BIN)/ruff format --check rftcore tests benchmarks
+	$(BIN)/lint-imports
+
+test: lint
 	$(BIN)/python -m pytest -q
 
 benchmark: venv

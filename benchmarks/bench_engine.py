@@ -19,8 +19,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from reference import ORDER_MAG, TABLE_1_1, average_scipy  # noqa: E402  (the NumPy twin of the tests)
 
 from rftcore import Conditions, SolverSettings, four_spoke, sweep  # noqa: E402
-from rftcore import engine  # noqa: E402
-from rftcore.simulate import _pack  # noqa: E402
+from rftcore.api.packing import pack  # noqa: E402
+from rftcore.kernels import batch, layout  # noqa: E402
 
 DEG = math.pi / 180
 DURATION = 25.0  # A.1
@@ -70,16 +70,20 @@ def lean_rhs(geometry, conditions):
         fx, fz = fx * depth_area, fz * depth_area
         torque = np.sum(rx * fz - rz * fx)
         return np.array([(fx.sum() - conditions.drawbar) / m, (fz.sum() - m * g) / m, y[0], y[1], omega * torque])
+
     return rhs
 
 
 def average_lean(geometry, conditions, duration):
     """average_scipy's crossing-3..6 average with :func:`lean_rhs`."""
+
     def vz_up(t, y):
         return y[1]
+
     vz_up.direction = 1.0
-    sol = solve_ivp(lean_rhs(geometry, conditions), (0.0, duration), np.zeros(5), method="RK45", rtol=1e-4, atol=1e-7,
-                    events=vz_up)
+    sol = solve_ivp(
+        lean_rhs(geometry, conditions), (0.0, duration), np.zeros(5), method="RK45", rtol=1e-4, atol=1e-7, events=vz_up
+    )
     t_ev, y_ev = sol.t_events[0], sol.y_events[0]
     t_ev, y_ev = t_ev[t_ev > 0], y_ev[t_ev > 0]
     dt = t_ev[5] - t_ev[2]
@@ -90,9 +94,9 @@ def main():
     geometry = four_spoke(150 * DEG, 0.1)
     conditions = Conditions(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)
     solver = SolverSettings(duration=DURATION)
-    args = _pack([geometry], [conditions], solver)
-    out = np.empty((1, engine.N_OUT))
-    engine.run_points(0, 1, out=out, **args)  # compile / load cache
+    args = pack([geometry], [conditions], solver)
+    out = np.empty((1, layout.N_OUT))
+    batch.run_points(0, 1, out=out, **args)  # compile / load cache
     sweep(geometry, conditions, solver)
     t_kernel = t_api = t_scipy = t_lean = math.inf
     for _ in range(ROUNDS):
@@ -100,24 +104,35 @@ def main():
         t_scipy = min(t_scipy, t)
         t, (v_lean, p_lean, nfev_lean) = best_of(lambda: average_lean(geometry, conditions, DURATION), 1)
         t_lean = min(t_lean, t)
-        t_kernel = min(t_kernel, best_of(lambda: engine.run_points(0, 1, out=out, **args), 10)[0])
+        t_kernel = min(t_kernel, best_of(lambda: batch.run_points(0, 1, out=out, **args), 10)[0])
         t_api = min(t_api, best_of(lambda: sweep(geometry, conditions, solver), 3)[0])
-    v_ours, p_ours, n_rhs = out[0, engine.O_V_AVG], out[0, engine.O_POWER_AVG], out[0, engine.O_N_RHS]
+    v_ours, p_ours, n_rhs = out[0, layout.O_V_AVG], out[0, layout.O_POWER_AVG], out[0, layout.O_N_RHS]
     # SciPy integrates the whole duration; rftcore stops after the 6th crossing: compare per RHS call too
-    print(f"rftcore   v = {v_ours:.6f} m/s  P = {p_ours:.5f} W  {t_kernel * 1e3:8.2f} ms kernel, {t_api * 1e3:.2f} ms API, {n_rhs:.0f} RHS calls")
+    print(
+        f"rftcore   v = {v_ours:.6f} m/s  P = {p_ours:.5f} W  {t_kernel * 1e3:8.2f} ms kernel, "
+        f"{t_api * 1e3:.2f} ms API, {n_rhs:.0f} RHS calls"
+    )
     print(f"scipy     v = {v_ref:.6f} m/s  P = {p_ref:.5f} W  {t_scipy * 1e3:8.2f} ms, {nfev} RHS calls")
     rel = max(abs(v_ours / v_ref - 1), abs(p_ours / p_ref - 1))
     print(f"agreement: max relative difference {rel:.2e} ({'ok' if rel < 1e-3 else 'FAIL'} at 0.1%)")
-    print(f"speed-up (wall, same answer): {t_scipy / t_kernel:.0f}x   per RHS call: {(t_scipy / nfev) / (t_kernel / n_rhs):.0f}x")
+    print(
+        f"speed-up (wall, same answer): {t_scipy / t_kernel:.0f}x   "
+        f"per RHS call: {(t_scipy / nfev) / (t_kernel / n_rhs):.0f}x"
+    )
     rel_lean = max(abs(v_lean / v_ref - 1), abs(p_lean / p_ref - 1))
-    print(f"context: hand-optimised NumPy RHS  v = {v_lean:.6f}  P = {p_lean:.5f}  {t_lean * 1e3:.2f} ms, {nfev_lean} RHS calls "
-          f"(agrees with the twin to {rel_lean:.1e}): rftcore is {t_lean / t_kernel:.0f}x faster")
-    print(f"ns per segment evaluation: {t_kernel / (n_rhs * geometry.n_segments) * 1e9:.2f} "
-          f"({geometry.n_segments} segments, integrator overhead included)")
+    print(
+        f"context: hand-optimised NumPy RHS  v = {v_lean:.6f}  P = {p_lean:.5f}  {t_lean * 1e3:.2f} ms, "
+        f"{nfev_lean} RHS calls "
+        f"(agrees with the twin to {rel_lean:.1e}): rftcore is {t_lean / t_kernel:.0f}x faster"
+    )
+    print(
+        f"ns per segment evaluation: {t_kernel / (n_rhs * geometry.n_segments) * 1e9:.2f} "
+        f"({geometry.n_segments} segments, integrator overhead included)"
+    )
     # a batch: 64 bend angles on all threads
     geoms = [four_spoke(th * DEG, 0.1) for th in np.linspace(90, 270, 64)]
     for threads in (1, 2):
-        t, _ = best_of(lambda: sweep(geoms, conditions, solver, threads=threads), 2)
+        t, _ = best_of(lambda threads=threads: sweep(geoms, conditions, solver, threads=threads), 2)
         print(f"sweep of 64 wheels on {threads} thread(s): {t:.2f} s ({t / 64 * 1e3:.1f} ms per wheel)")
     return 0 if rel < 1e-3 else 1
 

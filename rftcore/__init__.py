@@ -1,11 +1,11 @@
 """rftcore: Resistive Force Theory simulation of wheels in granular media.
 
-A library with no knowledge of Snakemake: RFT stress fits (:mod:`rftcore.media`),
-wheel geometries (:mod:`rftcore.geometry`), Numba kernels for the forces
-(:mod:`rftcore.forces`) and the Dormand-Prince integrator
-(:mod:`rftcore.integrator`), steady-state averages (:mod:`rftcore.steady`), and
-the Python API that validates inputs and calls the kernels
-(:mod:`rftcore.simulate`).
+A layered library with no knowledge of Snakemake (docs/architecture.md), each
+layer importing only from those below it: ``kernels`` (Numba), ``model``
+(units, geometries, media, status), ``api`` (simulate, sweep, trajectories),
+``analysis``, ``output`` (files, NetCDF, figures, report, archive),
+``studies`` (one module per workflow target), ``cli``.  The names below are
+the public API.
 """
 
 __version__ = "0.1.0"
@@ -26,18 +26,20 @@ def _use_source_keyed_numba_cache():
 
     here = Path(__file__).parent
     digest = hashlib.sha256()
-    for name in ("forces.py", "integrator.py", "steady.py", "engine.py"):
-        digest.update((here / name).read_bytes())
+    for path in sorted((here / "kernels").glob("*.py")):
+        digest.update(path.read_bytes())
     root = os.environ.get("NUMBA_CACHE_DIR") or str(here.parent / ".numba_cache")
     numba.config.CACHE_DIR = os.path.join(root, f"rftcore-{digest.hexdigest()[:12]}")
 
 
 _use_source_keyed_numba_cache()
 
-from rftcore.geometry import WheelGeometry, cylinder, four_spoke, superball, triangle_wheel
-from rftcore.media import GENERIC_SAND, Medium
-from rftcore.simulate import Conditions, Result, SolverSettings, simulate, sweep
-from rftcore.status import Status
+# The public API; imported after the cache is set, which must precede any kernel definition.
+from rftcore.api.settings import Conditions, Result, SolverSettings  # noqa: E402
+from rftcore.api.simulation import simulate, sweep  # noqa: E402
+from rftcore.model.geometry import WheelGeometry, cylinder, four_spoke, superball, triangle_wheel  # noqa: E402
+from rftcore.model.media import GENERIC_SAND, Medium  # noqa: E402
+from rftcore.model.status import Status  # noqa: E402
 
 __all__ = [
     "Conditions",

@@ -8,28 +8,52 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
-from rftcore import geometry as geo
-from rftcore.media import GENERIC_SAND
-from rftcore.simulate import Conditions, SolverSettings, simulate
-
-DEG = math.pi / 180.0
+from rftcore.api.settings import Conditions, SolverSettings
+from rftcore.api.simulation import simulate
+from rftcore.model import geometry as geo
+from rftcore.model.media import GENERIC_SAND
+from rftcore.model.units import DEG
+from rftcore.output.archive import inspect_archive, open_archive
+from rftcore.studies import animations
 
 # API field -> flag, for error messages.
 _FLAG_OF = {
-    "bend_angle": "--bend-angle-deg", "length": "--length", "radius": "--radius", "chi": "--chi",
-    "height": "--height", "vertex_depth": "--vertex-depth", "width": "--width", "mass": "--mass",
-    "omega": "--omega", "gravity": "--gravity", "drawbar": "--drawbar", "zeta_hat": "--zeta-hat",
-    "spring_mass": "--spring-mass", "duration": "--duration", "rtol": "--rtol", "atol": "--atol",
-    "crossings": "--crossings", "periods": "--periods", "segments_per_bar": "--segments",
-    "n_segments": "--segments", "contact_smoothing": "--contact-smoothing",
+    "bend_angle": "--bend-angle-deg",
+    "length": "--length",
+    "radius": "--radius",
+    "chi": "--chi",
+    "height": "--height",
+    "vertex_depth": "--vertex-depth",
+    "width": "--width",
+    "mass": "--mass",
+    "omega": "--omega",
+    "gravity": "--gravity",
+    "drawbar": "--drawbar",
+    "zeta_hat": "--zeta-hat",
+    "spring_mass": "--spring-mass",
+    "duration": "--duration",
+    "rtol": "--rtol",
+    "atol": "--atol",
+    "crossings": "--crossings",
+    "periods": "--periods",
+    "segments_per_bar": "--segments",
+    "n_segments": "--segments",
+    "contact_smoothing": "--contact-smoothing",
     "direction_smoothing": "--direction-smoothing",
-    "initial_axle_height": "--initial-height", "max_step": "--max-step", "steady_rtol": "--steady-rtol",
-    "max_steps": "--max-steps", "sink_limit": "--sink-limit",
+    "initial_axle_height": "--initial-height",
+    "max_step": "--max-step",
+    "steady_rtol": "--steady-rtol",
+    "max_steps": "--max-steps",
+    "sink_limit": "--sink-limit",
     # rft animate
-    "path": "--output", "fps": "--fps", "frames": "--frames", "stride": "--stride", "dpi": "--dpi", "formats": "--mp4",
+    "path": "--output",
+    "fps": "--fps",
+    "frames": "--frames",
+    "stride": "--stride",
+    "dpi": "--dpi",
+    "formats": "--mp4",
 }
 
 
@@ -42,7 +66,7 @@ def _crossings(text):
     try:
         u, v = (int(p) for p in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected two integers U,V (e.g. 3,6)")
+        raise argparse.ArgumentTypeError(f"{text!r}: expected two integers U,V (e.g. 3,6)") from None
     return (u, v)
 
 
@@ -58,7 +82,12 @@ def _add_run_arguments(sim):
     g.add_argument("--radius", type=float, help="superball/cylinder radius R, m")
     g.add_argument("--height", type=float, help="triangle tread height H, m")
     g.add_argument("--vertex-depth", type=float, help="triangle vertex depth along the tread, m")
-    g.add_argument("--vertex-offset", type=float, default=None, help="triangle vertex offset from the tread axis, m (default 0.15 H)")
+    g.add_argument(
+        "--vertex-offset",
+        type=float,
+        default=None,
+        help="triangle vertex offset from the tread axis, m (default 0.15 H)",
+    )
     g.add_argument("--segments", type=int, default=None, help="segments per bar (treaded) or around the rim (solid)")
     c = sim.add_argument_group("conditions (SI)")
     c.add_argument("--width", type=float, required=True, help="out-of-plane width D, m")
@@ -68,23 +97,43 @@ def _add_run_arguments(sim):
     om.add_argument("--omega-deg-per-s", type=float, help="rotation rate, deg/s")
     c.add_argument("--gravity", type=float, default=9.81, help="m/s^2 (default 9.81)")
     c.add_argument("--drawbar", type=float, default=0.0, help="drawbar force opposing +x, N (default 0)")
-    c.add_argument("--zeta-hat", type=float, default=GENERIC_SAND.zeta_hat, help="sand factor zeta_hat of eq. 2.9 (default 2.576/9.81)")
-    c.add_argument("--spring-mass", type=float, default=0.0, help="rig spring lift as mass, kg (A.2 Fspring; default 0)")
+    c.add_argument(
+        "--zeta-hat",
+        type=float,
+        default=GENERIC_SAND.zeta_hat,
+        help="sand factor zeta_hat of eq. 2.9 (default 2.576/9.81)",
+    )
+    c.add_argument(
+        "--spring-mass", type=float, default=0.0, help="rig spring lift as mass, kg (A.2 Fspring; default 0)"
+    )
     c.add_argument("--initial-height", type=float, default=0.0, help="initial axle height, m (default 0: A.1)")
     s = sim.add_argument_group("solver")
     s.add_argument("--duration", type=float, default=None, help="s (default: 2 turns thesis, 8 turns exact)")
     s.add_argument("--rtol", type=float, default=1e-4, help="relative tolerance (default 1e-4, A.1)")
     s.add_argument("--atol", type=float, default=1e-7, help="absolute tolerance (default 1e-7, A.1)")
     s.add_argument("--max-step", type=float, default=None, help="largest step, s (default 0.1 duration)")
-    s.add_argument("--averaging", choices=("thesis", "exact"), default="thesis", help="period averaging (default thesis)")
+    s.add_argument(
+        "--averaging", choices=("thesis", "exact"), default="thesis", help="period averaging (default thesis)"
+    )
     s.add_argument("--crossings", type=_crossings, default=(3, 6), help="thesis mode: crossings U,V (default 3,6, A.1)")
     s.add_argument("--periods", type=int, default=4, help="exact mode: intervals per window (default 4)")
     s.add_argument("--steady-rtol", type=float, default=1e-3, help="exact mode: periodicity tolerance (default 1e-3)")
-    s.add_argument("--contact-smoothing", type=float, default=0.0, help="solid wheels: n.v ramp width, m/s (default 0: thesis step)")
-    s.add_argument("--direction-smoothing", type=float, default=0.0,
-                   help="force direction from v / sqrt(|v|^2 + eps^2), eps in m/s (default 0: thesis)")
+    s.add_argument(
+        "--contact-smoothing",
+        type=float,
+        default=0.0,
+        help="solid wheels: n.v ramp width, m/s (default 0: thesis step)",
+    )
+    s.add_argument(
+        "--direction-smoothing",
+        type=float,
+        default=0.0,
+        help="force direction from v / sqrt(|v|^2 + eps^2), eps in m/s (default 0: thesis)",
+    )
     s.add_argument("--max-steps", type=int, default=2_000_000, help="step budget (default 2e6)")
-    s.add_argument("--sink-limit", type=float, default=None, help="axle depth that counts as sunk, m (default 10 outer radii)")
+    s.add_argument(
+        "--sink-limit", type=float, default=None, help="axle depth that counts as sunk, m (default 10 outer radii)"
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -95,24 +144,36 @@ def build_parser() -> argparse.ArgumentParser:
     out = sim.add_argument_group("output")
     out.add_argument("--json", action="store_true", help="print the result as JSON")
     out.add_argument("--trajectory", metavar="FILE.nc", help="write the trajectory as NetCDF")
-    anim = sub.add_parser("animate", help="animate one wheel driving through the sand (A.1, A.3) as GIF (+ MP4)",
-                          description="Simulate like `rft simulate` (same flags; --duration is the simulated time) "
-                                      "and draw the wheel with each buried segment's velocity (red) and force (blue).")
+    anim = sub.add_parser(
+        "animate",
+        help="animate one wheel driving through the sand (A.1, A.3) as GIF (+ MP4)",
+        description="Simulate like `rft simulate` (same flags; --duration is the simulated time) "
+        "and draw the wheel with each buried segment's velocity (red) and force (blue).",
+    )
     _add_run_arguments(anim)
     a = anim.add_argument_group("animation")
     a.add_argument("--output", required=True, metavar="FILE.gif", help="GIF to write (the MP4 goes beside it)")
     a.add_argument("--fps", type=float, default=10.0, help="frames per second of playback (default 10)")
-    a.add_argument("--frames", type=int, default=None,
-                   help="frames spread evenly over the simulated time (default: one per 1/fps of it, real time)")
+    a.add_argument(
+        "--frames",
+        type=int,
+        default=None,
+        help="frames spread evenly over the simulated time (default: one per 1/fps of it, real time)",
+    )
     a.add_argument("--mp4", action="store_true", help="also write an MP4 (needs ffmpeg on PATH)")
-    a.add_argument("--stride", type=int, default=1, help="draw every stride-th buried segment's arrows (default 1: all)")
+    a.add_argument(
+        "--stride", type=int, default=1, help="draw every stride-th buried segment's arrows (default 1: all)"
+    )
     a.add_argument("--dpi", type=float, default=80.0, help="resolution of the 6.4 x 4 in frames (default 80)")
     a.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     ver = sub.add_parser("verify-archive", help="check a results archive: checksums, manifest, NetCDF files open")
-    ver.add_argument("archive", metavar="FILE", help="a .tar.gz written by rftcore.archive.write_archive")
-    opn = sub.add_parser("open-archive", help="list the datasets of a results archive with their dimensions",
-                         description="In Python: rftcore.archive.open_archive(FILE) -> {member path: xarray.Dataset}.")
-    opn.add_argument("archive", metavar="FILE", help="a .tar.gz written by rftcore.archive.write_archive")
+    ver.add_argument("archive", metavar="FILE", help="a .tar.gz written by rftcore.output.archive.write_archive")
+    opn = sub.add_parser(
+        "open-archive",
+        help="list the datasets of a results archive with their dimensions",
+        description="In Python: rftcore.output.archive.open_archive(FILE) -> {member path: xarray.Dataset}.",
+    )
+    opn.add_argument("archive", metavar="FILE", help="a .tar.gz written by rftcore.output.archive.write_archive")
     return parser
 
 
@@ -123,7 +184,15 @@ def _require(parser, args, *names):
 
 
 def _geometry(parser, args):
-    seg = {} if args.segments is None else ({"n_segments": args.segments} if args.design in ("superball", "cylinder") else {"segments_per_bar": args.segments})
+    seg = (
+        {}
+        if args.segments is None
+        else (
+            {"n_segments": args.segments}
+            if args.design in ("superball", "cylinder")
+            else {"segments_per_bar": args.segments}
+        )
+    )
     if args.design == "four-spoke":
         if args.bend_angle is None and args.bend_angle_deg is None:
             parser.error("--bend-angle-deg (or --bend-angle) is required for design 'four-spoke'")
@@ -152,8 +221,10 @@ def _flag_error(parser, exc: ValueError, given: dict | None = None):
 def _inputs(sub, args):
     """Geometry, conditions and solver settings from the shared flags (exit 2 naming the flag)."""
     # fields with two spellings: name the flag that was given
-    given = {"bend_angle": "--bend-angle" if args.bend_angle is not None else "--bend-angle-deg",
-             "width": "--vertex-offset" if args.design == "triangle" else "--width"}
+    given = {
+        "bend_angle": "--bend-angle" if args.bend_angle is not None else "--bend-angle-deg",
+        "width": "--vertex-offset" if args.design == "triangle" else "--width",
+    }
     try:
         geometry = _geometry(sub, args)
     except ValueError as exc:
@@ -162,13 +233,29 @@ def _inputs(sub, args):
     try:
         omega = args.omega if args.omega is not None else args.omega_deg_per_s * DEG
         conditions = Conditions(
-            omega=omega, mass=args.mass, width=args.width, gravity=args.gravity, drawbar=args.drawbar,
-            spring_mass=args.spring_mass, medium=GENERIC_SAND.with_zeta_hat(args.zeta_hat),
-            initial_axle_height=args.initial_height).validate()
+            omega=omega,
+            mass=args.mass,
+            width=args.width,
+            gravity=args.gravity,
+            drawbar=args.drawbar,
+            spring_mass=args.spring_mass,
+            medium=GENERIC_SAND.with_zeta_hat(args.zeta_hat),
+            initial_axle_height=args.initial_height,
+        ).validate()
         solver = SolverSettings(
-            averaging=args.averaging, crossings=args.crossings, periods=args.periods, steady_rtol=args.steady_rtol,
-            rtol=args.rtol, atol=args.atol, duration=args.duration, max_step=args.max_step,
-            contact_smoothing=args.contact_smoothing, direction_smoothing=args.direction_smoothing, max_steps=args.max_steps, sink_limit=args.sink_limit).validate()
+            averaging=args.averaging,
+            crossings=args.crossings,
+            periods=args.periods,
+            steady_rtol=args.steady_rtol,
+            rtol=args.rtol,
+            atol=args.atol,
+            duration=args.duration,
+            max_step=args.max_step,
+            contact_smoothing=args.contact_smoothing,
+            direction_smoothing=args.direction_smoothing,
+            max_steps=args.max_steps,
+            sink_limit=args.sink_limit,
+        ).validate()
     except ValueError as exc:
         _flag_error(sub, exc, given)
     return geometry, conditions, solver
@@ -188,35 +275,53 @@ def _simulate(sub, args) -> int:
         print(f"slip                {result.slip:.6g}")
         print(f"cost_of_transport   {result.cost_of_transport:.6g}")
         print(f"axle_height_avg     {result.axle_height_avg:.6g} m")
-        print(f"window              t = {result.t_first:.6g} .. {result.t_last:.6g} s ({result.averaging} averaging, {result.n_markers} crossings)")
+        print(
+            f"window              t = {result.t_first:.6g} .. {result.t_last:.6g} s "
+            f"({result.averaging} averaging, {result.n_markers} crossings)"
+        )
     return 0 if result.status == 0 else 1
 
 
 def _animate(sub, args) -> int:
-    from rftcore import animate as anim
-
     formats = ("gif", "mp4") if args.mp4 else ("gif",)
     try:  # before the simulation: a bad option should not cost a run
-        anim.check_options(args.output, args.fps, args.frames, args.stride, args.dpi, formats)
+        animations.check_options(args.output, args.fps, args.frames, args.stride, args.dpi, formats)
     except ValueError as exc:
         _flag_error(sub, exc)
     geometry, conditions, solver = _inputs(sub, args)
     try:
-        anim.check_options(args.output, args.fps, args.frames, args.stride, args.dpi, formats,
-                           t_end=solver.resolved_duration(conditions.omega))
+        animations.check_options(
+            args.output,
+            args.fps,
+            args.frames,
+            args.stride,
+            args.dpi,
+            formats,
+            t_end=solver.resolved_duration(conditions.omega),
+        )
     except ValueError as exc:
         _flag_error(sub, exc)
-    info = anim.animate(geometry, conditions, solver, args.output, fps=args.fps, frames=args.frames, stride=args.stride,
-                        formats=formats, dpi=args.dpi, progress=not args.quiet)
+    info = animations.animate(
+        geometry,
+        conditions,
+        solver,
+        args.output,
+        fps=args.fps,
+        frames=args.frames,
+        stride=args.stride,
+        formats=formats,
+        dpi=args.dpi,
+        progress=not args.quiet,
+    )
     vx, _, x, z, _ = info.final_state
-    print(f"wrote {', '.join(str(p) for p in info.paths)}: {info.frames} frames to t = {info.t_end:g} s "
-          f"(status {info.status.name.lower()}; final x = {x:.4g} m, z = {z:.4g} m, v_x = {vx:.4g} m/s)")
+    print(
+        f"wrote {', '.join(str(p) for p in info.paths)}: {info.frames} frames to t = {info.t_end:g} s "
+        f"(status {info.status.name.lower()}; final x = {x:.4g} m, z = {z:.4g} m, v_x = {vx:.4g} m/s)"
+    )
     return 0 if info.status == 0 else 1
 
 
 def _verify_archive(args) -> int:
-    from rftcore.archive import inspect_archive
-
     problems, files = inspect_archive(args.archive)
     if problems:
         more = f" (and {len(problems) - 1} more problems)" if len(problems) > 1 else ""
@@ -227,8 +332,6 @@ def _verify_archive(args) -> int:
 
 
 def _open_archive(args) -> int:
-    from rftcore.archive import open_archive
-
     try:
         datasets = open_archive(args.archive)
     except (OSError, ValueError) as exc:
@@ -237,7 +340,7 @@ def _open_archive(args) -> int:
     for name, ds in datasets.items():
         dims = ", ".join(f"{d}={n}" for d, n in ds.sizes.items()) or "scalar"
         print(f"{name}: dims ({dims}); {len(ds.data_vars)} variables")
-    print(f"{len(datasets)} datasets; in Python: rftcore.archive.open_archive({args.archive!r})")
+    print(f"{len(datasets)} datasets; in Python: rftcore.output.archive.open_archive({args.archive!r})")
     return 0
 
 

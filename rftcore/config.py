@@ -18,6 +18,15 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+#: Sweep study (config section) -> the wheel design it sweeps.
+STUDY_DESIGNS = {
+    "four_spoke": "four-spoke",
+    "length_study": "four-spoke",
+    "mass_study": "four-spoke",
+    "superball": "superball",
+    "triangle_wheel": "triangle",
+}
+
 
 class ConfigError(ValueError):
     """An invalid configuration; the message lists every problem, one per line."""
@@ -55,8 +64,10 @@ def _explain(error) -> str:
         for k in extra:
             hint = difflib.get_close_matches(k, allowed, n=1)
             where = f"{key}.{k}" if error.absolute_path else k
-            lines.append(f"{where}: unknown key{f' (did you mean {hint[0]!r}?)' if hint else ''}; "
-                         f"allowed keys: {', '.join(allowed)}")
+            lines.append(
+                f"{where}: unknown key{f' (did you mean {hint[0]!r}?)' if hint else ''}; "
+                f"allowed keys: {', '.join(allowed)}"
+            )
         return "\n".join(lines)
     if v == "required":
         missing = [k for k in val if k not in error.instance]
@@ -69,8 +80,14 @@ def _explain(error) -> str:
         types = val if isinstance(val, list) else [val]
         # a section (with properties) is a mapping of keys; a grid's mapping form is {start, stop, step}
         mapping = "a mapping of keys" if "properties" in error.schema else "a mapping {start, stop, step}"
-        kinds = {"number": "a number", "integer": "an integer", "array": "a list", "object": mapping,
-                 "string": "a string", "boolean": "true/false"}
+        kinds = {
+            "number": "a number",
+            "integer": "an integer",
+            "array": "a list",
+            "object": mapping,
+            "string": "a string",
+            "boolean": "true/false",
+        }
         return f"{value}: must be {' or '.join(kinds.get(t, t) for t in types)}" + (f" ({desc})" if desc else "")
     if v == "enum":
         return f"{value}: must be one of {val}"
@@ -132,7 +149,9 @@ def _non_finite(value, path, problems, root=None):
     elif isinstance(value, float) and not math.isfinite(value):
         sub = _schema_at(root, path) if root is not None else {}
         bounded = any(k in sub for k in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"))
-        problems.append(f"{_key(path)} = {value!r}: must be a finite number" + (f" in {_range_text(sub)}" if bounded else ""))
+        problems.append(
+            f"{_key(path)} = {value!r}: must be a finite number" + (f" in {_range_text(sub)}" if bounded else "")
+        )
 
 
 def grid(spec) -> np.ndarray:
@@ -169,15 +188,30 @@ def _grid_problems(value, path, problems):
         if value["stop"] < value["start"]:
             problems.append(f"{_key(path)} = {value!r}: stop must be >= start")
         elif (grid_size(value) or 0) > MAX_GRID_VALUES:
-            problems.append(f"{_key(path)} = {value!r}: gives {grid_size(value)} values; a grid has at most "
-                            f"{MAX_GRID_VALUES} values")
+            problems.append(
+                f"{_key(path)} = {value!r}: gives {grid_size(value)} values; a grid has at most "
+                f"{MAX_GRID_VALUES} values"
+            )
     elif isinstance(value, list) and len(value) > 1 and all(isinstance(v, (int, float)) for v in value):
         if any(b <= a for a, b in zip(value[:-1], value[1:])):
             problems.append(f"{_key(path)} = {value!r}: grid values must be strictly increasing")
 
 
-GRID_KEYS = {"bend_angle_deg", "omega", "length", "mass", "chi", "radius", "height", "beta_deg", "gamma_deg",
-             "gamma_extended_deg", "vertex_depth_fraction", "depth_fraction", "zeta_factor"}
+GRID_KEYS = {
+    "bend_angle_deg",
+    "omega",
+    "length",
+    "mass",
+    "chi",
+    "radius",
+    "height",
+    "beta_deg",
+    "gamma_deg",
+    "gamma_extended_deg",
+    "vertex_depth_fraction",
+    "depth_fraction",
+    "zeta_factor",
+}
 
 
 def _step_grid_bounds(config: dict, schema: dict, root: dict, path, problems):
@@ -192,19 +226,21 @@ def _step_grid_bounds(config: dict, schema: dict, root: dict, path, problems):
             for end in ("start", "stop"):
                 x = value[end]
                 lo_ok = ("minimum" not in items or x >= items["minimum"]) and (
-                    "exclusiveMinimum" not in items or x > items["exclusiveMinimum"])
+                    "exclusiveMinimum" not in items or x > items["exclusiveMinimum"]
+                )
                 hi_ok = ("maximum" not in items or x <= items["maximum"]) and (
-                    "exclusiveMaximum" not in items or x < items["exclusiveMaximum"])
+                    "exclusiveMaximum" not in items or x < items["exclusiveMaximum"]
+                )
                 if not (lo_ok and hi_ok):
-                    problems.append(f"{_key(path + [name, end])} = {x!r}: must be in {_range_text(items)}"
-                                    + (f" ({sub['description']})" if sub.get("description") else ""))
+                    problems.append(
+                        f"{_key(path + [name, end])} = {x!r}: must be in {_range_text(items)}"
+                        + (f" ({sub['description']})" if sub.get("description") else "")
+                    )
         elif isinstance(value, dict) and "properties" in sub:
             _step_grid_bounds(value, sub, root, path + [name], problems)
 
 
 def _semantic_problems(config: dict, schema: dict) -> list[str]:
-    from rftcore.layout import STUDY_DESIGNS
-
     problems: list[str] = []
     _non_finite(config, [], problems, schema)
     _step_grid_bounds(config, schema, schema, [], problems)
@@ -217,8 +253,10 @@ def _semantic_problems(config: dict, schema: dict) -> list[str]:
         if section in STUDY_DESIGNS:
             sizes = [grid_size(v) for k, v in body.items() if k in GRID_KEYS and isinstance(v, (list, dict))]
             if None not in sizes and math.prod(sizes) > MAX_STUDY_POINTS:
-                problems.append(f"{section}: {math.prod(sizes)} points (the product of its grids' sizes "
-                                f"{' x '.join(map(str, sizes))}); a study has at most {MAX_STUDY_POINTS} points")
+                problems.append(
+                    f"{section}: {math.prod(sizes)} points (the product of its grids' sizes "
+                    f"{' x '.join(map(str, sizes))}); a study has at most {MAX_STUDY_POINTS} points"
+                )
         if section == "solver" and isinstance(body.get("crossings"), list) and len(body["crossings"]) == 2:
             u, v = body["crossings"]
             if isinstance(u, int) and isinstance(v, int) and not u < v:
@@ -226,15 +264,16 @@ def _semantic_problems(config: dict, schema: dict) -> list[str]:
         if "validity_deg" in body and isinstance(body["validity_deg"], list) and len(body["validity_deg"]) == 2:
             lo, hi = body["validity_deg"]
             if isinstance(lo, (int, float)) and isinstance(hi, (int, float)) and not lo < hi:
-                problems.append(f"{section}.validity_deg = {body['validity_deg']!r}: must be [low, high] with low < high")
+                problems.append(
+                    f"{section}.validity_deg = {body['validity_deg']!r}: must be [low, high] with low < high"
+                )
     return problems
 
 
 def _strict_validator_class(jsonschema):
     """Draft 2020-12 with integers that are ints (JSON Schema counts 5.0 as an integer; the engine does not)."""
     base = jsonschema.Draft202012Validator
-    checker = base.TYPE_CHECKER.redefine(
-        "integer", lambda _, x: isinstance(x, int) and not isinstance(x, bool))
+    checker = base.TYPE_CHECKER.redefine("integer", lambda _, x: isinstance(x, int) and not isinstance(x, bool))
     return jsonschema.validators.extend(base, type_checker=checker)
 
 

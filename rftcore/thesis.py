@@ -1,8 +1,14 @@
 """Every number the thesis states that a study reproduces, in one place (SI; angles in degrees as printed)."""
 
 # Table 2.1: length L (m) -> (bend angle of maximum velocity, of maximum power), degrees; mass 68 kg
-TABLE_2_1 = {0.25: (158.91, 224.57), 0.35: (158.48, 219.13), 0.5: (161.25, 233.75), 0.65: (160.22, 237.17),
-             0.75: (162.39, 237.61), 1.0: (163.70, 237.61)}
+TABLE_2_1 = {
+    0.25: (158.91, 224.57),
+    0.35: (158.48, 219.13),
+    0.5: (161.25, 233.75),
+    0.65: (160.22, 237.17),
+    0.75: (162.39, 237.61),
+    1.0: (163.70, 237.61),
+}
 TABLE_2_1_OVERALL = (160.83, 231.64)
 # Table 2.2: mass (kg) -> (max-velocity angle, max-power angle), degrees; L = 0.5 m
 TABLE_2_2 = {68.0: (160.87, 235.0), 100.0: (158.48, 221.74), 150.0: (157.17, 219.13), 200.0: (157.39, 223.26)}

@@ -79,20 +79,34 @@ def rhs_numpy(t, state, geometry, conditions, smoothing=0.0, direction_smoothing
     x, z, fx, fz = segment_forces_numpy(t, state, geometry, conditions, smoothing, direction_smoothing)
     torque = np.sum((x - state[2]) * fz - (z - state[3]) * fx)
     m, g = conditions.mass, conditions.gravity
-    return np.array([
-        (fx.sum() - conditions.drawbar) / m,
-        (fz.sum() - m * g + conditions.spring_mass * g) / m,
-        state[0], state[1], conditions.omega * torque,
-    ])
+    return np.array(
+        [
+            (fx.sum() - conditions.drawbar) / m,
+            (fz.sum() - m * g + conditions.spring_mass * g) / m,
+            state[0],
+            state[1],
+            conditions.omega * torque,
+        ]
+    )
 
 
 def average_scipy(geometry, conditions, duration, crossings=(3, 6), rtol=1e-4, atol=1e-7):
     """v_avg and P_avg between upward v_z crossings U and V found as solve_ivp events (RK45)."""
+
     def vz_up(t, y, *_):
         return y[1]
+
     vz_up.direction = 1.0
-    sol = solve_ivp(rhs_numpy, (0.0, duration), np.array([0, 0, 0, conditions.initial_axle_height, 0.0]),
-                    method="RK45", rtol=rtol, atol=atol, events=vz_up, args=(geometry, conditions))
+    sol = solve_ivp(
+        rhs_numpy,
+        (0.0, duration),
+        np.array([0, 0, 0, conditions.initial_axle_height, 0.0]),
+        method="RK45",
+        rtol=rtol,
+        atol=atol,
+        events=vz_up,
+        args=(geometry, conditions),
+    )
     t_ev, y_ev = sol.t_events[0], sol.y_events[0]
     # drop a crossing at t = 0 (v_z starts at exactly 0)
     keep = t_ev > 0

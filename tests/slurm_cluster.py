@@ -129,7 +129,7 @@ def _wait(condition, timeout: float, what: str, processes: dict, cluster: Cluste
 def _node_line() -> tuple:
     """`slurmd -C`'s NodeName line (this machine's CPUs, sockets, cores, memory), its node name and CPUs."""
     out = subprocess.run(["/usr/sbin/slurmd", "-C"], capture_output=True, text=True, check=True).stdout
-    line = next(l for l in out.splitlines() if l.startswith("NodeName="))
+    line = next(ln for ln in out.splitlines() if ln.startswith("NodeName="))
     fields = dict(word.split("=", 1) for word in line.split())
     return line, fields["NodeName"], int(fields["CPUs"])
 
@@ -141,7 +141,9 @@ def write_conf(base: Path) -> tuple:
         (base / sub).mkdir(parents=True, exist_ok=True)
     conf = SLURM_CONF
     conf.parent.mkdir(parents=True, exist_ok=True)
-    conf.write_text(MARK + f"""\
+    conf.write_text(
+        MARK
+        + f"""\
 ClusterName=rfttest
 SlurmctldHost={node}(127.0.0.1)
 SlurmctldPort={ctld_port}
@@ -167,7 +169,8 @@ ReturnToService=2
 MailProg=/bin/true
 {line} NodeAddr=127.0.0.1 State=UNKNOWN
 PartitionName=debug Nodes={node} Default=YES MaxTime=INFINITE State=UP
-""")
+"""
+    )
     return conf, node, cpus
 
 
@@ -177,8 +180,13 @@ def _start_munged(processes: dict, base: Path) -> None:
     MUNGE_SOCKET_DIR.mkdir(mode=0o755, exist_ok=True)
     shutil.chown(MUNGE_SOCKET_DIR, "munge", "munge")
     with open(base / "munged.out", "wb") as out:  # opened as root, written by munged as munge
-        processes["munged"] = subprocess.Popen(["/usr/sbin/munged", "--foreground", "--force"],  # force: stale socket
-                                               user="munge", group="munge", stdout=out, stderr=subprocess.STDOUT)
+        processes["munged"] = subprocess.Popen(
+            ["/usr/sbin/munged", "--foreground", "--force"],  # force: stale socket
+            user="munge",
+            group="munge",
+            stdout=out,
+            stderr=subprocess.STDOUT,
+        )
     _wait(_munge_works, 20, "munged", processes)
 
 
@@ -216,10 +224,18 @@ def single_node_cluster(base: Path):
         env = dict(os.environ, SLURM_CONF=str(conf))
         _start_munged(processes, base)
         cluster = Cluster(base=base, conf=conf, node=node, cpus=cpus, env=env, processes=processes)
-        processes["slurmctld"] = subprocess.Popen(["/usr/sbin/slurmctld", "-D", "-i", "-f", str(conf)], env=env,
-                                                  stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
-        processes["slurmd"] = subprocess.Popen(["/usr/sbin/slurmd", "-D", "-f", str(conf), "-N", node], env=env,
-                                               stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+        processes["slurmctld"] = subprocess.Popen(
+            ["/usr/sbin/slurmctld", "-D", "-i", "-f", str(conf)],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.STDOUT,
+        )
+        processes["slurmd"] = subprocess.Popen(
+            ["/usr/sbin/slurmd", "-D", "-f", str(conf), "-N", node],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.STDOUT,
+        )
 
         def node_idle():
             out = cluster.run("sinfo", "--noheader", "--Node", "--format=%t", check=False).stdout.split()

@@ -1,6 +1,5 @@
 """Animations (A.1, A.3): frame counts, frames that move, MP4 through ffmpeg's pipe, CLI flags."""
 
-import math
 import os
 import shutil
 import stat
@@ -10,14 +9,32 @@ import pytest
 from PIL import Image
 
 from rftcore import Conditions, SolverSettings, four_spoke, superball
-from rftcore.animate import animate, frame_times, write_thesis_animations
 from rftcore.cli import main
+from rftcore.model.units import DEG
+from rftcore.studies.animations import animate, frame_times, write_thesis_animations
 
-DEG = math.pi / 180.0
 WHEEL = four_spoke(150 * DEG, 0.085, segments_per_bar=8)
 A1 = Conditions(omega=27 * DEG, mass=70 / 9.81, width=0.07, spring_mass=6.80389)
-BALL_FLAGS = ["animate", "superball", "--chi", "1", "--radius", "0.1", "--width", "0.05", "--mass", "2",
-              "--omega", "1", "--segments", "40", "--contact-smoothing", "1e-4", "--duration", "0.6"]
+BALL_FLAGS = [
+    "animate",
+    "superball",
+    "--chi",
+    "1",
+    "--radius",
+    "0.1",
+    "--width",
+    "0.05",
+    "--mass",
+    "2",
+    "--omega",
+    "1",
+    "--segments",
+    "40",
+    "--contact-smoothing",
+    "1e-4",
+    "--duration",
+    "0.6",
+]
 
 
 def gif_frames(path):
@@ -44,8 +61,16 @@ def test_short_animation_has_the_frames_asked_for_and_they_move(tmp_path, capsys
 def test_frames_none_is_real_time_at_fps(tmp_path):
     assert len(frame_times(0.5, 8.0, None)) == 5  # t = 0, 1/8, ..., 4/8
     path = tmp_path / "real_time.gif"
-    info = animate(superball(1.0, 0.1, n_segments=40), Conditions(omega=1.0, mass=2.0, width=0.05),
-                   SolverSettings(contact_smoothing=1e-4), path, fps=8, duration=0.5, dpi=40, progress=False)
+    info = animate(
+        superball(1.0, 0.1, n_segments=40),
+        Conditions(omega=1.0, mass=2.0, width=0.05),
+        SolverSettings(contact_smoothing=1e-4),
+        path,
+        fps=8,
+        duration=0.5,
+        dpi=40,
+        progress=False,
+    )
     assert info.frames == 5 and len(gif_frames(path)) == 5
 
 
@@ -56,8 +81,16 @@ def test_mp4_goes_through_ffmpeg_as_raw_rgb(tmp_path, monkeypatch):
     fake.write_text('#!/bin/sh\nfor last; do :; done\ncat > "$last"\n')
     fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
     monkeypatch.setenv("PATH", f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
-    info = animate(WHEEL, A1, SolverSettings(duration=1.0), tmp_path / "w.gif", frames=3, dpi=40,
-                   formats=("gif", "mp4"), progress=False)
+    info = animate(
+        WHEEL,
+        A1,
+        SolverSettings(duration=1.0),
+        tmp_path / "w.gif",
+        frames=3,
+        dpi=40,
+        formats=("gif", "mp4"),
+        progress=False,
+    )
     assert [p.name for p in info.paths] == ["w.gif", "w.mp4"]
     h, w, _ = gif_frames(info.paths[0])[0].shape
     assert info.paths[1].stat().st_size == 3 * h * w * 3
@@ -87,20 +120,23 @@ def test_cli_writes_the_gif(tmp_path, capsys):
     assert str(out) in captured.out and captured.err == ""
 
 
-@pytest.mark.parametrize("flags, named", [
-    (["--fps", "0"], "--fps"),
-    (["--fps", "nan"], "--fps"),
-    (["--fps", "x"], "--fps"),
-    (["--fps", "5000"], "--fps"),  # real time at 5000 fps: too many frames to hold
-    (["--frames", "1"], "--frames"),
-    (["--frames", "2.5"], "--frames"),
-    (["--stride", "0"], "--stride"),
-    (["--dpi", "5"], "--dpi"),
-    (["--output", "ball.png"], "--output"),
-    (["--mass", "-2"], "--mass"),
-    (["--duration", "0"], "--duration"),
-    (["--mp4"], "--mp4"),
-])
+@pytest.mark.parametrize(
+    "flags, named",
+    [
+        (["--fps", "0"], "--fps"),
+        (["--fps", "nan"], "--fps"),
+        (["--fps", "x"], "--fps"),
+        (["--fps", "5000"], "--fps"),  # real time at 5000 fps: too many frames to hold
+        (["--frames", "1"], "--frames"),
+        (["--frames", "2.5"], "--frames"),
+        (["--stride", "0"], "--stride"),
+        (["--dpi", "5"], "--dpi"),
+        (["--output", "ball.png"], "--output"),
+        (["--mass", "-2"], "--mass"),
+        (["--duration", "0"], "--duration"),
+        (["--mp4"], "--mp4"),
+    ],
+)
 def test_cli_bad_flags_exit_2_naming_the_flag(flags, named, tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(shutil, "which", lambda name: None)  # no ffmpeg, whatever the machine has
     argv = BALL_FLAGS + ["--output", str(tmp_path / "ball.gif")] + flags

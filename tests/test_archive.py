@@ -12,12 +12,16 @@ import yaml
 from PIL import Image
 
 from rftcore import __version__
-from rftcore.archive import MANIFEST, archive_name, config_hash, open_archive, verify_archive, write_archive
 from rftcore.cli import main
-from rftcore.io import write_netcdf
+from rftcore.output.archive import MANIFEST, archive_name, config_hash, open_archive, verify_archive, write_archive
+from rftcore.output.netcdf import write_netcdf
 
-CONFIG = {"medium": "generic", "gravity": 9.81, "superball": {"chi": {"start": 0.3, "stop": 3.0, "step": 0.1}},
-          "mass": [68.0, 100.0]}
+CONFIG = {
+    "medium": "generic",
+    "gravity": 9.81,
+    "superball": {"chi": {"start": 0.3, "stop": 3.0, "step": 0.1}},
+    "mass": [68.0, 100.0],
+}
 
 
 @pytest.fixture
@@ -26,8 +30,10 @@ def results(tmp_path):
     study = root / "study"
     (study / "chunks").mkdir(parents=True)
     (root / "logs").mkdir()
-    cube = xr.Dataset({"v_avg": (("chi", "omega"), np.arange(6.0).reshape(2, 3), {"units": "m s-1"})},
-                      coords={"chi": [0.5, 1.0], "omega": [3.0, 3.2, 3.4]})
+    cube = xr.Dataset(
+        {"v_avg": (("chi", "omega"), np.arange(6.0).reshape(2, 3), {"units": "m s-1"})},
+        coords={"chi": [0.5, 1.0], "omega": [3.0, 3.2, 3.4]},
+    )
     write_netcdf(cube, study / "cube.nc")
     write_netcdf(cube, study / "chunks" / "chunk_000.nc")  # merged into the cube: not archived
     (study / "table.csv").write_text("chi,v_avg\n0.5,0.1\n1.0,0.2\n")
@@ -72,6 +78,7 @@ def flip(target, offset=-2):
         b = bytearray(data)
         b[offset] ^= 0x01
         return bytes(b)
+
     return edit
 
 
@@ -79,8 +86,14 @@ def test_round_trip(results, tmp_path):
     path = build(results, tmp_path)
     assert verify_archive(path) == []
     names = [m.name.split("/", 1)[1] for m, _ in members(path)]
-    assert names == [MANIFEST, "config.yaml", "versions.txt", "results/study/cube.nc", "results/study/fig.png",
-                     "results/study/table.csv"]
+    assert names == [
+        MANIFEST,
+        "config.yaml",
+        "versions.txt",
+        "results/study/cube.nc",
+        "results/study/fig.png",
+        "results/study/table.csv",
+    ]
     assert all(m.name.startswith("results/") for m, _ in members(path))  # one top folder, named like the archive
     content = {m.name.split("/", 1)[1]: d for m, d in members(path)}
     assert yaml.safe_load(content["config.yaml"]) == CONFIG
@@ -136,7 +149,9 @@ def test_a_netcdf_that_does_not_open_is_found(results, tmp_path):
         if rel == "results/study/cube.nc":
             return garbage
         if rel == MANIFEST:  # a consistent manifest: only the open check can object
-            return re.sub(rb"[0-9a-f]{64}(?=  results/study/cube.nc)", hashlib.sha256(garbage).hexdigest().encode(), data)
+            return re.sub(
+                rb"[0-9a-f]{64}(?=  results/study/cube.nc)", hashlib.sha256(garbage).hexdigest().encode(), data
+            )
         return data
 
     bad = retar(build(results, tmp_path), tmp_path / "bad.tar.gz", edit)

@@ -9,8 +9,24 @@ import xarray as xr
 
 from rftcore.cli import main
 
-MARS = ["simulate", "four-spoke", "--bend-angle-deg", "150", "--length", "0.1", "--width", "0.2", "--mass", "50",
-        "--omega-deg-per-s", "25", "--gravity", "3.71", "--drawbar", "0.5"]
+MARS = [
+    "simulate",
+    "four-spoke",
+    "--bend-angle-deg",
+    "150",
+    "--length",
+    "0.1",
+    "--width",
+    "0.2",
+    "--mass",
+    "50",
+    "--omega-deg-per-s",
+    "25",
+    "--gravity",
+    "3.71",
+    "--drawbar",
+    "0.5",
+]
 
 
 def test_json_output_has_the_table_2_4_numbers(capsys):
@@ -31,17 +47,20 @@ def test_trajectory_file(tmp_path, capsys):
     assert float(ds["time"][-1]) == pytest.approx(25.0)
 
 
-@pytest.mark.parametrize("flags, named", [
-    (["--mass", "-50"], "--mass"),
-    (["--mass", "nan"], "--mass"),
-    (["--width", "0"], "--width"),
-    (["--bend-angle-deg", "400"], "--bend-angle-deg"),
-    (["--rtol", "2"], "--rtol"),
-    (["--crossings", "6,3"], "--crossings"),
-    (["--crossings", "x"], "--crossings"),
-    (["--zeta-hat", "-1"], "--zeta-hat"),
-    (["--averaging", "median"], "--averaging"),
-])
+@pytest.mark.parametrize(
+    "flags, named",
+    [
+        (["--mass", "-50"], "--mass"),
+        (["--mass", "nan"], "--mass"),
+        (["--width", "0"], "--width"),
+        (["--bend-angle-deg", "400"], "--bend-angle-deg"),
+        (["--rtol", "2"], "--rtol"),
+        (["--crossings", "6,3"], "--crossings"),
+        (["--crossings", "x"], "--crossings"),
+        (["--zeta-hat", "-1"], "--zeta-hat"),
+        (["--averaging", "median"], "--averaging"),
+    ],
+)
 def test_bad_flags_exit_2_naming_the_flag(flags, named, capsys):
     with pytest.raises(SystemExit) as exc:
         main(MARS + flags)
@@ -50,11 +69,17 @@ def test_bad_flags_exit_2_naming_the_flag(flags, named, capsys):
     assert named in err and len(err.splitlines()) == 1
 
 
-@pytest.mark.parametrize("argv, named", [
-    (["simulate", "superball", "--chi", "0", "--radius", "0.1", "--width", "0.1", "--mass", "1", "--omega", "1"], "--chi"),
-    (["simulate", "superball", "--radius", "0.1", "--width", "0.1", "--mass", "1", "--omega", "1"], "--chi"),
-    (["simulate", "hexagon", "--width", "0.1", "--mass", "1", "--omega", "1"], "design"),
-])
+@pytest.mark.parametrize(
+    "argv, named",
+    [
+        (
+            ["simulate", "superball", "--chi", "0", "--radius", "0.1", "--width", "0.1", "--mass", "1", "--omega", "1"],
+            "--chi",
+        ),
+        (["simulate", "superball", "--radius", "0.1", "--width", "0.1", "--mass", "1", "--omega", "1"], "--chi"),
+        (["simulate", "hexagon", "--width", "0.1", "--mass", "1", "--omega", "1"], "design"),
+    ],
+)
 def test_bad_design_exits_2(argv, named, capsys):
     with pytest.raises(SystemExit) as exc:
         main(argv)

@@ -14,15 +14,55 @@ import pytest
 
 from rftcore.cli import build_parser, main
 
-FOUR_SPOKE = ["simulate", "four-spoke", "--bend-angle-deg", "150", "--length", "0.1", "--width", "0.2", "--mass", "50",
-              "--omega", "0.4"]
+FOUR_SPOKE = [
+    "simulate",
+    "four-spoke",
+    "--bend-angle-deg",
+    "150",
+    "--length",
+    "0.1",
+    "--width",
+    "0.2",
+    "--mass",
+    "50",
+    "--omega",
+    "0.4",
+]
 FOUR_SPOKE_RAD = ["simulate", "four-spoke", "--length", "0.1", "--width", "0.2", "--mass", "50"]
 SUPERBALL = ["simulate", "superball", "--chi", "2", "--radius", "0.1", "--width", "0.15", "--mass", "5", "--omega", "1"]
 CYLINDER = ["simulate", "cylinder", "--radius", "0.1", "--width", "0.15", "--mass", "5", "--omega", "1"]
-TRIANGLE = ["simulate", "triangle", "--height", "0.3", "--vertex-depth", "0.1", "--width", "0.05", "--mass", "5",
-            "--omega", "1"]
-ANIMATE = ["animate", "superball", "--chi", "1", "--radius", "0.1", "--width", "0.05", "--mass", "2", "--omega", "1",
-           "--segments", "40", "--duration", "0.6"]
+TRIANGLE = [
+    "simulate",
+    "triangle",
+    "--height",
+    "0.3",
+    "--vertex-depth",
+    "0.1",
+    "--width",
+    "0.05",
+    "--mass",
+    "5",
+    "--omega",
+    "1",
+]
+ANIMATE = [
+    "animate",
+    "superball",
+    "--chi",
+    "1",
+    "--radius",
+    "0.1",
+    "--width",
+    "0.05",
+    "--mass",
+    "2",
+    "--omega",
+    "1",
+    "--segments",
+    "40",
+    "--duration",
+    "0.6",
+]
 
 CASES = [
     # simulate, four-spoke: design, conditions, solver
@@ -35,8 +75,7 @@ CASES = [
     ("simulate", FOUR_SPOKE_RAD + ["--bend-angle", "7", "--omega", "1"], "--bend-angle"),
     ("simulate", FOUR_SPOKE + ["--omega-deg-per-s", "25"], "--omega-deg-per-s"),  # both rate forms
     ("simulate", FOUR_SPOKE + ["--omega", "0"], "--omega"),
-    ("simulate", FOUR_SPOKE_RAD + ["--bend-angle-deg", "150", "--omega-deg-per-s", "0"],
-                 "--omega-deg-per-s"),
+    ("simulate", FOUR_SPOKE_RAD + ["--bend-angle-deg", "150", "--omega-deg-per-s", "0"], "--omega-deg-per-s"),
     ("simulate", FOUR_SPOKE + ["--mass", "0"], "--mass"),
     ("simulate", FOUR_SPOKE + ["--mass", "inf"], "--mass"),
     ("simulate", FOUR_SPOKE + ["--width", "nan"], "--width"),
@@ -67,10 +106,16 @@ CASES = [
     ("simulate", FOUR_SPOKE + ["--trajectory"], "--trajectory"),
     ("simulate", FOUR_SPOKE + ["--json=1"], "--json"),
     ("simulate", FOUR_SPOKE + ["--frobnicate"], "--frobnicate"),
-    ("simulate", ["simulate", "four-spoke", "--bend-angle-deg", "150", "--width", "0.2", "--mass", "5", "--omega", "1"],
-     "--length"),
-    ("simulate", ["simulate", "four-spoke", "--length", "0.1", "--width", "0.2", "--mass", "5", "--omega", "1"],
-     "--bend-angle-deg"),
+    (
+        "simulate",
+        ["simulate", "four-spoke", "--bend-angle-deg", "150", "--width", "0.2", "--mass", "5", "--omega", "1"],
+        "--length",
+    ),
+    (
+        "simulate",
+        ["simulate", "four-spoke", "--length", "0.1", "--width", "0.2", "--mass", "5", "--omega", "1"],
+        "--bend-angle-deg",
+    ),
     ("simulate", ["simulate", "cylinder", "--radius", "0.1", "--width", "0.1", "--omega", "1"], "--mass"),
     ("simulate", ["simulate", "cylinder", "--radius", "0.1", "--width", "0.1", "--mass", "1"], "--omega"),
     ("simulate", ["simulate"], "design"),
@@ -87,10 +132,16 @@ CASES = [
     ("simulate", TRIANGLE + ["--height", "0"], "--height"),
     ("simulate", TRIANGLE + ["--segments", "0"], "--segments"),
     ("simulate", TRIANGLE + ["--vertex-offset", "nan"], "--vertex-offset"),
-    ("simulate", ["simulate", "triangle", "--vertex-depth", "0.1", "--width", "0.05", "--mass", "5", "--omega", "1"],
-     "--height"),
-    ("simulate", ["simulate", "triangle", "--height", "0.3", "--width", "0.05", "--mass", "5", "--omega", "1"],
-     "--vertex-depth"),
+    (
+        "simulate",
+        ["simulate", "triangle", "--vertex-depth", "0.1", "--width", "0.05", "--mass", "5", "--omega", "1"],
+        "--height",
+    ),
+    (
+        "simulate",
+        ["simulate", "triangle", "--height", "0.3", "--width", "0.05", "--mass", "5", "--omega", "1"],
+        "--vertex-depth",
+    ),
     # animate: its own options, then the shared ones (checked before any simulation)
     ("animate", ANIMATE + ["--dpi", "1000"], "--dpi"),
     ("animate", ANIMATE + ["--dpi", "nan"], "--dpi"),

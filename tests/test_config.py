@@ -45,25 +45,43 @@ def test_matlab_style_grid_includes_stop_only_when_it_lands():
     assert grid(0.25).tolist() == [0.25]
 
 
-@pytest.mark.parametrize("edit, named, allowed", [
-    (lambda c: c["mass_study"].update(mass=[68.0, -5.0]), "mass_study.mass[1] = -5.0", "(0, inf)"),
-    (lambda c: c["four_spoke"].update(length=-0.25), "four_spoke.length = -0.25", "(0, inf)"),
-    (lambda c: c["solver"].update(rtol="tight"), "solver.rtol = 'tight'", "a number"),
-    (lambda c: c["four_spoke"].update(omga=3.0), "four_spoke.omga: unknown key (did you mean 'omega'?)", "allowed keys"),
-    (lambda c: c.update(superbal={}), "superbal: unknown key (did you mean 'superball'?)", "allowed keys"),
-    (lambda c: c["four_spoke"].update(bend_angle_deg=[90, 400]), "four_spoke.bend_angle_deg[1] = 400", "(0, 360)"),
-    (lambda c: c["four_spoke"].update(bend_angle_deg={"start": -10, "stop": 90, "step": 5}),
-     "four_spoke.bend_angle_deg.start = -10", "(0, 360)"),
-    (lambda c: c["superball"].update(omega={"start": 3, "stop": 7}), "superball.omega.step", "missing required key"),
-    (lambda c: c["superball"].update(chi=[0.0, 1.0]), "superball.chi[0] = 0.0", "(0, inf)"),
-    (lambda c: c["solver"].update(rtol=1.5), "solver.rtol = 1.5", "(0, 1)"),
-    (lambda c: c.update(gravity=float("nan")), "gravity = nan", "finite"),
-    (lambda c: c["mass_study"].update(mass=[100.0, 68.0]), "mass_study.mass = [100.0, 68.0]", "strictly increasing"),
-    (lambda c: c["length_study"].update(length=[]), "length_study.length = []", "at least 1"),
-    (lambda c: c["solver"].update(crossings=[6, 3]), "solver.crossings = [6, 3]", "U < V"),
-    (lambda c: c["superball"].update(n_segments=202), "superball.n_segments = 202", "multiple of 4"),
-    (lambda c: c["solver"].update(averaging="mean"), "solver.averaging = 'mean'", "one of ['thesis', 'exact']"),
-])
+@pytest.mark.parametrize(
+    "edit, named, allowed",
+    [
+        (lambda c: c["mass_study"].update(mass=[68.0, -5.0]), "mass_study.mass[1] = -5.0", "(0, inf)"),
+        (lambda c: c["four_spoke"].update(length=-0.25), "four_spoke.length = -0.25", "(0, inf)"),
+        (lambda c: c["solver"].update(rtol="tight"), "solver.rtol = 'tight'", "a number"),
+        (
+            lambda c: c["four_spoke"].update(omga=3.0),
+            "four_spoke.omga: unknown key (did you mean 'omega'?)",
+            "allowed keys",
+        ),
+        (lambda c: c.update(superbal={}), "superbal: unknown key (did you mean 'superball'?)", "allowed keys"),
+        (lambda c: c["four_spoke"].update(bend_angle_deg=[90, 400]), "four_spoke.bend_angle_deg[1] = 400", "(0, 360)"),
+        (
+            lambda c: c["four_spoke"].update(bend_angle_deg={"start": -10, "stop": 90, "step": 5}),
+            "four_spoke.bend_angle_deg.start = -10",
+            "(0, 360)",
+        ),
+        (
+            lambda c: c["superball"].update(omega={"start": 3, "stop": 7}),
+            "superball.omega.step",
+            "missing required key",
+        ),
+        (lambda c: c["superball"].update(chi=[0.0, 1.0]), "superball.chi[0] = 0.0", "(0, inf)"),
+        (lambda c: c["solver"].update(rtol=1.5), "solver.rtol = 1.5", "(0, 1)"),
+        (lambda c: c.update(gravity=float("nan")), "gravity = nan", "finite"),
+        (
+            lambda c: c["mass_study"].update(mass=[100.0, 68.0]),
+            "mass_study.mass = [100.0, 68.0]",
+            "strictly increasing",
+        ),
+        (lambda c: c["length_study"].update(length=[]), "length_study.length = []", "at least 1"),
+        (lambda c: c["solver"].update(crossings=[6, 3]), "solver.crossings = [6, 3]", "U < V"),
+        (lambda c: c["superball"].update(n_segments=202), "superball.n_segments = 202", "multiple of 4"),
+        (lambda c: c["solver"].update(averaging="mean"), "solver.averaging = 'mean'", "one of ['thesis', 'exact']"),
+    ],
+)
 def test_invalid_values_are_named_with_their_range(default, edit, named, allowed):
     bad = copy.deepcopy(default)
     edit(bad)
@@ -83,7 +101,7 @@ def test_every_problem_is_reported_at_once(default):
 
 def test_triangle_width_in_the_config_is_the_variational_optimum(default):
     """The config states the pulled-triangle width; it must be the dz Euler-Lagrange result it claims to be."""
-    from rftcore.variational import variational_width
+    from rftcore.analysis.variational import variational_width
 
     height = default["triangle_pulled"]["height"]
     assert default["triangle_pulled"]["width"] == pytest.approx(variational_width(height, "dz"), abs=5e-4 * height)

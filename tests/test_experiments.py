@@ -8,8 +8,13 @@ import xarray as xr
 from conftest import DEG
 
 from rftcore import Conditions, SolverSettings, cylinder, four_spoke, simulate
-from rftcore import experiments as ex
-from rftcore.media import GENERIC_SAND, THESIS_ZETA_HAT
+from rftcore.analysis import experiments as ex
+from rftcore.model.geometry import open_rim_cylinder
+from rftcore.model.media import GENERIC_SAND, THESIS_ZETA_HAT
+from rftcore.model.units import LBF_IN_N
+from rftcore.output.figures.experiments import line_figure, scaled_figure
+from rftcore.output.netcdf import provenance, write_netcdf
+from rftcore.studies import experiments as study
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +32,7 @@ def tables():
 
 def test_lbf_to_newton():
     assert ex.lbf_to_newton(1.0) == 4.4482216152605
-    assert ex.LBF_IN_N == pytest.approx(0.45359237 * 9.80665, rel=1e-15)  # the definition of the pound-force
+    assert LBF_IN_N == pytest.approx(0.45359237 * 9.80665, rel=1e-15)  # the definition of the pound-force
     assert ex.lbf_to_newton(-4.39) == pytest.approx(-19.5276929, abs=1e-6)
     assert ex.lbf_to_newton(6.32) == pytest.approx(28.1127606, abs=1e-6)
     arr = ex.lbf_to_newton([0.0, 1.74, 2.5])
@@ -39,7 +44,8 @@ def test_lbf_to_newton():
 def test_table_3_5_printed_values(tables):
     t = tables["four_spoke_small"]
     assert t.sizes["point"] == 15
-    assert t["velocity"].attrs["units"] == "m s-1" and t["power"].attrs["units"] == "W" and t["drawbar"].attrs["units"] == "N"
+    assert t["velocity"].attrs["units"] == "m s-1" and t["power"].attrs["units"] == "W"
+    assert t["drawbar"].attrs["units"] == "N"
     first = t.isel(point=0)  # 48.61 N, -4.39 lbs, 82.72 +- 1.97 mm/s, 0.99 +- 0.09 W
     assert (float(first["load"]), float(first.drawbar_lbf)) == (48.61, -4.39)
     assert float(first.velocity) == pytest.approx(0.08272) and float(first.velocity_spread) == pytest.approx(0.00197)
@@ -47,7 +53,7 @@ def test_table_3_5_printed_values(tables):
     row = t.isel(point=9)  # 54.16 N, 4.39 lbs, 24.21 +- 8.42 mm/s, 3.26 +- 0.50 W
     assert float(row["load"]) == 54.16 and float(row.velocity) == pytest.approx(0.02421) and float(row.power) == 3.26
     assert float(row.velocity_spread) == pytest.approx(0.00842) and float(row.power_spread) == 0.50
-    np.testing.assert_allclose(t["drawbar"].values, t["drawbar_lbf"].values * ex.LBF_IN_N, rtol=1e-15)
+    np.testing.assert_allclose(t["drawbar"].values, t["drawbar_lbf"].values * LBF_IN_N, rtol=1e-15)
     last = t.isel(point=14)  # 59.72 N, 4.39 lbs, 21.16 +- 2.90 mm/s, 3.94 +- 0.26 W
     assert float(last.velocity) == pytest.approx(0.02116) and float(last.power) == 3.94
 
@@ -70,7 +76,8 @@ def test_wheel_parameters_tables_3_1_to_3_4(wheels):
     assert (small.length, large.length) == (0.0708, 0.085)
     assert small.bend_angle == pytest.approx(150 * DEG) and small.width == 0.07 == large.width
     assert small.loads == (48.61, 54.16, 59.72) and large.loads == (70.0, 78.0, 86.0)
-    assert small.drawbars[0] == pytest.approx(-4.391 * ex.LBF_IN_N) and large.drawbars[-1] == pytest.approx(6.32 * ex.LBF_IN_N)
+    assert small.drawbars[0] == pytest.approx(-4.391 * LBF_IN_N)
+    assert large.drawbars[-1] == pytest.approx(6.32 * LBF_IN_N)
     f = large.scale  # Table 3.2's large wheel is the small one under A = 1, B = 1.2, C = 1.44, as printed
     assert (f.gravity, f.length, f.mass) == (1.0, 1.2, 1.44)
     assert large.length == pytest.approx(f.length * small.length, rel=1e-3)
@@ -100,8 +107,10 @@ def test_batched_prediction_equals_direct_simulate(wheels):
     small = wheels["four_spoke_small"]
     out = ex.predict_lines(small, [54.16], [0.0, ex.lbf_to_newton(1.74)], threads=2)
     assert out["v_avg"].shape == (1, 2)
-    direct = simulate(four_spoke(150 * DEG, 0.0708),
-                      Conditions(omega=29.6 * DEG, mass=54.16 / 9.81, width=0.07, drawbar=1.74 * 4.4482216152605))
+    direct = simulate(
+        four_spoke(150 * DEG, 0.0708),
+        Conditions(omega=29.6 * DEG, mass=54.16 / 9.81, width=0.07, drawbar=1.74 * 4.4482216152605),
+    )
     assert out["status"][0, 1] == 0 and direct.status == 0
     assert out["v_avg"][0, 1] == pytest.approx(direct.v_avg, rel=1e-12)
     assert out["power_avg"][0, 1] == pytest.approx(direct.power_avg, rel=1e-12)
@@ -144,13 +153,15 @@ def test_open_rim_cylinder_rolls_and_the_thesis_rule_does_not(wheels):
     no_slip = cyl.omega * cyl.length
     stiff = GENERIC_SAND.with_zeta_hat(10 * THESIS_ZETA_HAT)
     out = ex.predict_points(cyl, [54.0, 54.0], [0.0, 0.0], medium=stiff)
-    assert ex.open_rim_cylinder(0.0808).solid is False
+    assert open_rim_cylinder(0.0808).solid is False
     assert out["status"][0] == 0 and 0.95 * no_slip < out["v_avg"][0] < 1.001 * no_slip  # a stiff bed: almost no slip
     soft = ex.predict_points(cyl, [54.0, 54.0], [0.0, 6.0])  # the thesis' sand: it rolls, slower under drawbar
     assert np.all(soft["status"] == 0) and 0.5 * no_slip < soft["v_avg"][1] < soft["v_avg"][0] < out["v_avg"][0]
     assert soft["power_avg"][1] > soft["power_avg"][0] > 0
     # the thesis' solid-wheel rule on the same cylinder: it spins in place
-    solid = simulate(cylinder(0.0808, ex.CYLINDER_SEGMENTS), cyl.conditions(54.0, 0.0), SolverSettings(max_steps=20_000))
+    solid = simulate(
+        cylinder(0.0808, ex.CYLINDER_SEGMENTS), cyl.conditions(54.0, 0.0), SolverSettings(max_steps=20_000)
+    )
     assert not (solid.status == 0 and abs(solid.v_avg) > 1e-3 * no_slip)
 
 
@@ -158,8 +169,14 @@ def test_open_rim_cylinder_rolls_and_the_thesis_rule_does_not(wheels):
 
 
 def test_point_metrics_by_hand():
-    data = xr.Dataset({"velocity": ("point", [0.05, 0.06]), "velocity_spread": ("point", [0.002, 0.001]),
-                       "power": ("point", [1.0, 2.0]), "power_spread": ("point", [0.1, 0.1])})
+    data = xr.Dataset(
+        {
+            "velocity": ("point", [0.05, 0.06]),
+            "velocity_spread": ("point", [0.002, 0.001]),
+            "power": ("point", [1.0, 2.0]),
+            "power_spread": ("point", [0.1, 0.1]),
+        }
+    )
     m = ex.point_metrics(data, [0.049, 0.058], [1.2, 1.95])
     assert m["v_rmse"] == pytest.approx(math.sqrt((0.001**2 + 0.002**2) / 2))
     assert m["v_bias"] == pytest.approx(0.0015) and m["v_within_spread"] == 0.5 and m["v_share_measured_above"] == 1.0
@@ -174,8 +191,13 @@ def test_fit_zeta_recovers_a_known_multiplier(wheels, tables):
     small = wheels["four_spoke_small"]
     t = tables["four_spoke_small"]
     sel = t.isel(point=[2, 3, 7, 8, 12, 13])  # drawbar 0 and 1.74 lbs at the three loads
-    truth = ex.predict_points(small, sel["load"].values, sel["drawbar"].values,
-                              medium=GENERIC_SAND.with_zeta_hat(0.2 * THESIS_ZETA_HAT), threads=2)
+    truth = ex.predict_points(
+        small,
+        sel["load"].values,
+        sel["drawbar"].values,
+        medium=GENERIC_SAND.with_zeta_hat(0.2 * THESIS_ZETA_HAT),
+        threads=2,
+    )
     fake = sel.assign(velocity=("point", truth["v_avg"]), power=("point", truth["power_avg"]))
     fit = ex.fit_zeta(small, fake, "thesis", bounds=(0.05, 2.0), n_scan=7, xatol=0.005, threads=2)
     assert fit.multiplier == pytest.approx(0.2, rel=0.02)
@@ -187,30 +209,38 @@ def test_fit_zeta_recovers_a_known_multiplier(wheels, tables):
 
 
 def _fake_results(wheels, tables):
-    fits = {m: ex.ZetaFit("four_spoke_small", m, 0.5, 0.5 * THESIS_ZETA_HAT, 0.1, 0.2, 3, (0.1, 1.0), (0.3, 0.2))
-            for m in ex.MASS_MODELS}
+    fits = {
+        m: ex.ZetaFit("four_spoke_small", m, 0.5, 0.5 * THESIS_ZETA_HAT, 0.1, 0.2, 3, (0.1, 1.0), (0.3, 0.2))
+        for m in ex.MASS_MODELS
+    }
     lines, at_points = {}, {}
     rng = np.random.default_rng(3)
     for w in ex.WHEELS:
         grid = ex.drawbar_grid(wheels[w], 4)
         for m in ex.MODELS:
             shape = (len(wheels[w].loads), grid.size)
-            out = {k: rng.uniform(0.01, 0.1, shape) for k in ("v_avg", "power_avg", "slip", "sinkage_avg", "axle_height_avg")}
+            out = {
+                k: rng.uniform(0.01, 0.1, shape)
+                for k in ("v_avg", "power_avg", "slip", "sinkage_avg", "axle_height_avg")
+            }
             out["status"] = np.zeros(shape, dtype=np.int64)
             out["v_avg"][0, 0] = np.nan
             out["status"][0, 0] = 1
             out["drawbar"] = grid
             lines[(m, w)] = out
             if w in tables:
-                at_points[(m, w)] = {"v_avg": tables[w]["velocity"].values * 0.9, "power_avg": tables[w]["power"].values * 1.1}
+                at_points[(m, w)] = {
+                    "v_avg": tables[w]["velocity"].values * 0.9,
+                    "power_avg": tables[w]["power"].values * 1.1,
+                }
     return fits, lines, at_points
 
 
 def test_predictions_netcdf_layout(tmp_path, wheels, tables):
     fits, lines, at_points = _fake_results(wheels, tables)
-    ds = ex.predictions_dataset(wheels, lines, at_points, tables, fits, {"test": True})
+    ds = study.predictions_dataset(wheels, lines, at_points, tables, fits)
     path = tmp_path / "predictions.nc"
-    ex.write_netcdf(ds, path)
+    write_netcdf(ds, path, provenance({"test": True}))
     back = xr.load_dataset(path)
     assert dict(back.sizes) == {"model": 4, "wheel": 4, "load": 3, "drawbar": 4, "point": 15}
     assert list(back["model_name"].values) == list(ex.MODELS) and list(back["wheel_name"].values) == list(ex.WHEELS)
@@ -229,13 +259,13 @@ def test_metrics_table_and_figures(tmp_path, wheels, tables):
     fits, lines, at_points = _fake_results(wheels, tables)
     rows = ex.metrics_rows(wheels, at_points, tables, fits)
     assert len(rows) == 8 and {r["role"] for r in rows} == {"prediction", "fit", "validation"}
-    csv_text = ex.metrics_csv(rows)
+    csv_text = study.metrics_csv(rows)
     assert csv_text.splitlines()[0].split(",") == list(ex.METRIC_COLUMNS) and len(csv_text.splitlines()) == 9
     # predictions 10% low in v and 10% high in P: every measured v above, every P below
     assert rows[0]["v_share_measured_above"] == 1.0 and rows[0]["p_share_measured_below"] == 1.0
     collapse = ex.scaled_collapse(tables["four_spoke_small"], tables["four_spoke_large"])
-    md = ex.metrics_markdown(rows, collapse, fits, {m: (0.0, 0.0) for m in ex.MODELS}, None)
+    md = study.metrics_markdown(rows, collapse, fits, {m: (0.0, 0.0) for m in ex.MODELS}, None)
     assert md.count("| four_spoke_") == 8 and "Scaled comparison" in md
-    paths = ex._line_figure(tmp_path / "fig_3_5", wheels, lines, ["four_spoke_small", "four_spoke_large"], "v_avg", tables)
-    paths += ex._scaled_figure(tmp_path / "fig_scaled", wheels, lines, tables, collapse)
+    paths = line_figure(tmp_path / "fig_3_5", wheels, lines, ["four_spoke_small", "four_spoke_large"], "v_avg", tables)
+    paths += scaled_figure(tmp_path / "fig_scaled", wheels, lines, tables, collapse)
     assert [p.suffix for p in paths] == [".png", ".pdf", ".png", ".pdf"] and all(p.stat().st_size > 1000 for p in paths)

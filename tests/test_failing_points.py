@@ -17,33 +17,48 @@ from __future__ import annotations
 
 import json
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
-
-from rftcore.layout import outputs
-from rftcore.status import Status
 from test_workflow import TINY, snakemake, workdir
+
+from rftcore.api.cubes import VARIABLES, run_chunk
+from rftcore.model.status import Status
+from rftcore.studies import products
+from rftcore.studies.sweep_cubes import sweep_spec
 
 FAILING = {
     **TINY,
     "chunk_size": 100,
     "solver": {"exact_turns": 5, "max_steps": 20000},
-    "mass_study": {"bend_angle_deg": [150, 230], "omega": [4.0, 6.0], "length": 0.2,
-                   "mass": [30.0, 300.0, 10000.0], "drawbar": 1000.0},
-    "superball": {"chi": [0.5, 1.0], "omega": [4.0, 6.0], "radius": 0.15, "mass": 20.0, "n_segments": 40,
-                  "contact_smoothing": 0.0},
+    "mass_study": {
+        "bend_angle_deg": [150, 230],
+        "omega": [4.0, 6.0],
+        "length": 0.2,
+        "mass": [30.0, 300.0, 10000.0],
+        "drawbar": 1000.0,
+    },
+    "superball": {
+        "chi": [0.5, 1.0],
+        "omega": [4.0, 6.0],
+        "radius": 0.15,
+        "mass": 20.0,
+        "n_segments": 40,
+        "contact_smoothing": 0.0,
+    },
 }
 SHORT = {**TINY, "chunk_size": 100, "solver": {"exact_turns": 1}}
 
 # study -> (selection, expected status, expected thesis-window status)
 EXPECTED = {
-    "mass_study": [({"mass": 30.0}, Status.NO_STEADY_STATE, Status.OK),
-                   ({"mass": 300.0}, Status.OK, Status.OK),
-                   ({"mass": 10000.0}, Status.SANK, Status.SANK)],
-    "superball": [({"chi": 0.5}, Status.OK, Status.OK),
-                  ({"chi": 1.0}, Status.STEP_BUDGET, Status.STEP_BUDGET)],
+    "mass_study": [
+        ({"mass": 30.0}, Status.NO_STEADY_STATE, Status.OK),
+        ({"mass": 300.0}, Status.OK, Status.OK),
+        ({"mass": 10000.0}, Status.SANK, Status.SANK),
+    ],
+    "superball": [({"chi": 0.5}, Status.OK, Status.OK), ({"chi": 1.0}, Status.STEP_BUDGET, Status.STEP_BUDGET)],
     "four_spoke": [({}, Status.TOO_FEW_CROSSINGS, Status.TOO_FEW_CROSSINGS)],
 }
 FAILED_VARIABLES = ("v_avg", "power_avg", "slip", "cost_of_transport", "sinkage_avg", "axle_height_avg")
@@ -54,8 +69,10 @@ def runs(tmp_path_factory):
     failing = workdir(tmp_path_factory.mktemp("failing"), FAILING)
     short = workdir(tmp_path_factory.mktemp("short"), SHORT)
     with ThreadPoolExecutor(2) as pool:  # snakemake raises unless the workflow succeeds
-        jobs = [pool.submit(snakemake, failing, "-c2", "mass_study", "superball"),
-                pool.submit(snakemake, short, "-c1", "four_spoke")]
+        jobs = [
+            pool.submit(snakemake, failing, "-c2", "mass_study", "superball"),
+            pool.submit(snakemake, short, "-c1", "four_spoke"),
+        ]
         for job in jobs:
             job.result()
     return {"mass_study": failing, "superball": failing, "four_spoke": short}
@@ -67,8 +84,9 @@ def cube(runs, study) -> xr.Dataset:
 
 @pytest.mark.parametrize("study", list(EXPECTED))
 def test_workflow_finishes_every_output_of_a_study_with_failed_points(runs, study):
-    for name in outputs(study, {"experiments": {"fit_zeta": False}}):
-        assert (runs[study] / f"results/{study}/{name}").stat().st_size > 0, name
+    config = json.loads(cube(runs, study).attrs["config_json"])  # the validated config the workflow ran
+    for path in products(study, config, root=str(runs[study] / "results")):
+        assert Path(path).stat().st_size > 0, path
 
 
 @pytest.mark.parametrize("study", list(EXPECTED))
@@ -80,10 +98,13 @@ def test_failed_points_are_nan_with_their_status(runs, study):
         assert (part["thesis_status"] == thesis_status).all(), (selection, part["thesis_status"].values)
         for name in FAILED_VARIABLES:  # NaN exactly where the point failed
             values = part[name].values
-            assert (np.isnan(values).all() if status != Status.OK else np.isfinite(values).all()), (selection, name)
+            assert np.isnan(values).all() if status != Status.OK else np.isfinite(values).all(), (selection, name)
         for name in ("thesis_v_avg", "thesis_power_avg"):  # the thesis window has its own status
             values = part[name].values
-            assert (np.isnan(values).all() if thesis_status != Status.OK else np.isfinite(values).all()), (selection, name)
+            assert np.isnan(values).all() if thesis_status != Status.OK else np.isfinite(values).all(), (
+                selection,
+                name,
+            )
     assert set(np.unique(ds["status"].values)) == {s for _, s, _ in EXPECTED[study]}
 
 
@@ -101,11 +122,14 @@ def test_each_failure_is_the_one_intended(runs):
     np.testing.assert_allclose(short["t_reached"], 2 * np.pi / short["omega"].broadcast_like(short["t_reached"]))
 
 
-@pytest.mark.parametrize("study, counts", [
-    ("mass_study", {"ok": 4, "no_steady_state": 4, "sank": 4}),
-    ("superball", {"ok": 2, "step_budget": 2}),
-    ("four_spoke", {"too_few_crossings": 8}),
-])
+@pytest.mark.parametrize(
+    "study, counts",
+    [
+        ("mass_study", {"ok": 4, "no_steady_state": 4, "sank": 4}),
+        ("superball", {"ok": 2, "step_budget": 2}),
+        ("four_spoke", {"too_few_crossings": 8}),
+    ],
+)
 def test_run_log_counts_points_per_status(runs, study, counts):
     log = (runs[study] / f"results/logs/{study}/cube.log").read_text()
     for status in Status:
@@ -121,8 +145,10 @@ def crosses(ax):
     return (lines[0].get_xdata(), lines[0].get_ydata(), lines[0].get_label()) if lines else None
 
 
-@pytest.mark.parametrize("study, group, x", [("mass_study", "mass", "bend_angle"), ("superball", None, "chi"),
-                                             ("four_spoke", None, "bend_angle")])
+@pytest.mark.parametrize(
+    "study, group, x",
+    [("mass_study", "mass", "bend_angle"), ("superball", None, "chi"), ("four_spoke", None, "bend_angle")],
+)
 @pytest.mark.parametrize("name, status_name", [("v_avg", "status"), ("thesis_v_avg", "thesis_status")])
 def test_contour_panels_cross_exactly_the_failed_cells(runs, study, group, x, name, status_name):
     import matplotlib
@@ -130,11 +156,11 @@ def test_contour_panels_cross_exactly_the_failed_cells(runs, study, group, x, na
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from rftcore.figures import contour_panel
-    from rftcore.plotting import RAD_TO_DEG
+    from rftcore.output.figures.contours import contour_panel
+    from rftcore.output.figures.style import RAD_TO_DEG
 
     ds = cube(runs, study)
-    for sub in ([ds.sel({group: v}) for v in ds[group].values] if group else [ds]):
+    for sub in [ds.sel({group: v}) for v in ds[group].values] if group else [ds]:
         fig, ax = plt.subplots()
         contour_panel(ax, sub, name, x, "omega")
         failed = (sub[status_name] != 0).transpose(x, "omega").values
@@ -153,8 +179,6 @@ def test_contour_panels_cross_exactly_the_failed_cells(runs, study, group, x, na
 
 @pytest.mark.parametrize("study", ["mass_study", "superball"])
 def test_chunks_are_bit_identical_across_threads_repeats_and_the_workflow(runs, study):
-    from rftcore.sweeps import VARIABLES, run_chunk, sweep_spec
-
     config = json.loads(cube(runs, study).attrs["config_json"])  # the validated config the workflow ran
     spec = sweep_spec(study, config)
     assert config["chunk_size"] >= spec.n_points  # one chunk: 0000.nc

@@ -8,15 +8,18 @@ from conftest import DEG
 from reference import rhs_numpy, segment_forces_numpy
 
 from rftcore import Conditions, cylinder, four_spoke, superball, triangle_wheel
-from rftcore.forces import CHUNK_MAX, CHUNK_MIN, segment_chunks, segment_forces, wheel_rhs
-from rftcore.simulate import SolverSettings, _pack
+from rftcore.api.packing import pack
+from rftcore.api.settings import SolverSettings
+from rftcore.kernels.forces import CHUNK_MAX, CHUNK_MIN, segment_chunks, segment_forces, wheel_rhs
 
 rng = np.random.default_rng(7)
 KERNEL_KEYS = ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")
 
 
 def kernel_args(geometry, conditions, smoothing=0.0, direction_smoothing=0.0):
-    a = _pack([geometry], [conditions], SolverSettings(contact_smoothing=smoothing, direction_smoothing=direction_smoothing))
+    a = pack(
+        [geometry], [conditions], SolverSettings(contact_smoothing=smoothing, direction_smoothing=direction_smoothing)
+    )
     return tuple(a[k] for k in KERNEL_KEYS) + (a["solid"][0], a["params"][0], a["coeffs"][0])
 
 
@@ -41,7 +44,9 @@ def test_rhs_matches_numpy_twin(geometry, conditions):
     r = geometry.outer_radius
     for _ in range(25):
         t = rng.uniform(0, 20)
-        state = np.array([rng.normal(0, 0.3), rng.normal(0, 0.1), rng.uniform(-1, 1), rng.uniform(-r, r), rng.uniform(0, 50)])
+        state = np.array(
+            [rng.normal(0, 0.3), rng.normal(0, 0.1), rng.uniform(-1, 1), rng.uniform(-r, r), rng.uniform(0, 50)]
+        )
         ours = numba_rhs(t, state, args)
         ref = rhs_numpy(t, state, geometry, conditions)
         scale = np.array([abs(ref[0]) + 1, abs(ref[1]) + 1, 1, 1, abs(ref[4]) + 1])
@@ -57,7 +62,9 @@ def test_rhs_matches_numpy_twin_at_the_surface(geometry, conditions):
         t = rng.uniform(0, 20)
         c, s = math.cos(conditions.omega * t), math.sin(conditions.omega * t)
         lowest = np.min(-s * geometry.x + c * geometry.z)
-        state = np.array([rng.normal(0, 0.3), rng.normal(0, 0.1), 0.0, -lowest - rng.uniform(0, 0.02) * geometry.outer_radius, 0.0])
+        state = np.array(
+            [rng.normal(0, 0.3), rng.normal(0, 0.1), 0.0, -lowest - rng.uniform(0, 0.02) * geometry.outer_radius, 0.0]
+        )
         ours = numba_rhs(t, state, args)
         ref = rhs_numpy(t, state, geometry, conditions)
         touching += np.any(segment_forces_numpy(t, state, geometry, conditions)[3] != 0)
@@ -66,17 +73,18 @@ def test_rhs_matches_numpy_twin_at_the_surface(geometry, conditions):
     assert touching >= 20
 
 
-@pytest.mark.parametrize("geometry", [c[0] for c in CASES] + [four_spoke(200 * DEG, 0.1, segments_per_bar=7)],
-                         ids=lambda g: g.design)
+@pytest.mark.parametrize(
+    "geometry", [c[0] for c in CASES] + [four_spoke(200 * DEG, 0.1, segments_per_bar=7)], ids=lambda g: g.design
+)
 def test_segment_chunks_cover_the_wheel_and_bound_their_midpoints(geometry):
-    a = _pack([geometry], [Conditions(omega=1.0, mass=1.0, width=0.1)], SolverSettings())
+    a = pack([geometry], [Conditions(omega=1.0, mass=1.0, width=0.1)], SolverSettings())
     edges, bounds = segment_chunks(*(a[k] for k in KERNEL_KEYS[:5]))
     sizes = np.diff(edges)
     assert edges[0] == 0 and edges[-1] == geometry.n_segments and np.all(sizes > 0)
     assert np.all(sizes <= CHUNK_MAX)
     assert np.all(sizes[:-1] >= min(CHUNK_MIN, geometry.n_segments))
     for q in range(len(sizes)):
-        x, z = geometry.x[edges[q]:edges[q + 1]], geometry.z[edges[q]:edges[q + 1]]
+        x, z = geometry.x[edges[q] : edges[q + 1]], geometry.z[edges[q] : edges[q + 1]]
         assert np.all(np.hypot(x - bounds[q, 0], z - bounds[q, 1]) <= bounds[q, 2])
     if geometry.design in ("four-spoke", "triangle") and geometry.parameters["segments_per_bar"] >= CHUNK_MIN:
         np.testing.assert_array_equal(sizes, geometry.parameters["segments_per_bar"])  # one chunk per bar
@@ -85,7 +93,10 @@ def test_segment_chunks_cover_the_wheel_and_bound_their_midpoints(geometry):
 @pytest.mark.parametrize("geometry, conditions", CASES[:2] + CASES[3:4], ids=lambda v: getattr(v, "design", ""))
 @pytest.mark.parametrize("eps", [1e-3, 0.05])
 def test_direction_smoothing_matches_numpy_twin(geometry, conditions, eps):
-    """gamma from v / sqrt(|v|^2 + eps^2): the twin weights the terms linear in cos/sin(gamma) by |v| / sqrt(|v|^2 + eps^2)."""
+    """gamma from v / sqrt(|v|^2 + eps^2).
+
+    The twin weights the terms linear in cos/sin(gamma) by |v| / sqrt(|v|^2 + eps^2).
+    """
     args = kernel_args(geometry, conditions, direction_smoothing=eps)
     plain = kernel_args(geometry, conditions)
     r = geometry.outer_radius

@@ -17,9 +17,9 @@ import math
 from pathlib import Path
 
 import pytest
+from test_workflow import snakemake, workdir
 
 from rftcore.config import ConfigError, load_yaml, validate_config
-from test_workflow import snakemake, workdir
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -106,7 +106,12 @@ def angles_out_of_range():
     yield ("stress_maps", "beta_deg"), grid(-90, 120, 2), "stress_maps.beta_deg.stop = 120", "[-90, 90]"
     yield ("stress_maps", "gamma_deg"), [0, 95], "stress_maps.gamma_deg[1] = 95", "[-90, 90]"
     yield ("stress_maps", "gamma_extended_deg"), [-90, 300], "stress_maps.gamma_extended_deg[1] = 300", "[-90, 270]"
-    yield ("stress_maps", "gamma_extended_deg"), grid(-180, 270, 2), "stress_maps.gamma_extended_deg.start = -180", "[-90, 270]"
+    yield (
+        ("stress_maps", "gamma_extended_deg"),
+        grid(-180, 270, 2),
+        "stress_maps.gamma_extended_deg.start = -180",
+        "[-90, 270]",
+    )
 
 
 def non_finite():
@@ -138,12 +143,22 @@ def empty_or_unsorted_grids():
     yield ("superball", "chi"), grid(3.0, 0.3, 0.1), "superball.chi = {'start': 3.0", "stop must be >= start"
     yield ("four_spoke", "omega"), [6.0, 4.0], "four_spoke.omega = [6.0, 4.0]", "strictly increasing"
     yield ("four_spoke", "omega"), [4.0, 4.0], "four_spoke.omega = [4.0, 4.0]", "strictly increasing"
-    yield ("four_spoke", "bend_angle_deg"), [200, 150, 250], "four_spoke.bend_angle_deg = [200, 150, 250]", "strictly increasing"
+    yield (
+        ("four_spoke", "bend_angle_deg"),
+        [200, 150, 250],
+        "four_spoke.bend_angle_deg = [200, 150, 250]",
+        "strictly increasing",
+    )
     yield ("mass_study", "mass"), [100.0, 68.0], "mass_study.mass = [100.0, 68.0]", "strictly increasing"
     yield ("length_study", "length"), [0.5, 0.25], "length_study.length = [0.5, 0.25]", "strictly increasing"
     yield ("superball", "chi"), [2.0, 1.0], "superball.chi = [2.0, 1.0]", "strictly increasing"
     yield ("superball", "radius"), [0.25, 0.2], "superball.radius = [0.25, 0.2]", "strictly increasing"
-    yield ("triangle_wheel", "vertex_depth_fraction"), [0.6, 0.3], "triangle_wheel.vertex_depth_fraction = [0.6, 0.3]", "strictly increasing"
+    yield (
+        ("triangle_wheel", "vertex_depth_fraction"),
+        [0.6, 0.3],
+        "triangle_wheel.vertex_depth_fraction = [0.6, 0.3]",
+        "strictly increasing",
+    )
     yield ("triangle_wheel", "height"), [1.0, 0.5], "triangle_wheel.height = [1.0, 0.5]", "strictly increasing"
     yield ("stress_maps", "gamma_deg"), [90, -90], "stress_maps.gamma_deg = [90, -90]", "strictly increasing"
 
@@ -151,9 +166,18 @@ def empty_or_unsorted_grids():
 def oversized_grids():
     # a tiny step would make the workflow allocate billions of values while parsing the Snakefile
     yield ("four_spoke", "omega"), grid(3.0, 7.5, 1e-9), "four_spoke.omega = {'start': 3.0", "at most 1000000 values"
-    yield ("stress_maps", "beta_deg"), grid(-90, 90, 1e-6), "stress_maps.beta_deg = {'start': -90", "at most 1000000 values"
-    yield (("length_study", "bend_angle_deg"), grid(45, 315, 0.001),
-           "length_study: ", "at most 10000000 points")  # 270001 x 23 x 6 points
+    yield (
+        ("stress_maps", "beta_deg"),
+        grid(-90, 90, 1e-6),
+        "stress_maps.beta_deg = {'start': -90",
+        "at most 1000000 values",
+    )
+    yield (
+        ("length_study", "bend_angle_deg"),
+        grid(45, 315, 0.001),
+        "length_study: ",
+        "at most 10000000 points",
+    )  # 270001 x 23 x 6 points
 
 
 def chi_not_positive():
@@ -189,8 +213,18 @@ def other_ranges():
     yield ("superball", "n_segments"), 4, "superball.n_segments = 4", "[8, 100000]"
     yield ("four_spoke", "segments_per_bar"), 0, "four_spoke.segments_per_bar = 0", "[1, 10000]"
     yield ("superball", "contact_smoothing"), -1e-4, "superball.contact_smoothing = -0.0001", "[0, 10]"
-    yield ("triangle_wheel", "vertex_depth_fraction"), [0.0, 0.5], "triangle_wheel.vertex_depth_fraction[0] = 0.0", "(0, 1)"
-    yield ("triangle_wheel", "vertex_depth_fraction"), grid(0.05, 1.0, 0.05), "triangle_wheel.vertex_depth_fraction.stop = 1.0", "(0, 1)"
+    yield (
+        ("triangle_wheel", "vertex_depth_fraction"),
+        [0.0, 0.5],
+        "triangle_wheel.vertex_depth_fraction[0] = 0.0",
+        "(0, 1)",
+    )
+    yield (
+        ("triangle_wheel", "vertex_depth_fraction"),
+        grid(0.05, 1.0, 0.05),
+        "triangle_wheel.vertex_depth_fraction.stop = 1.0",
+        "(0, 1)",
+    )
     yield ("experiments", "n_drawbar"), 1, "experiments.n_drawbar = 1", "[2, 1000]"
     yield ("animations", "frames"), 1, "animations.frames = 1", "[2, 2000]"
     yield ("animations", "frames"), 80.0, "animations.frames = 80.0", "must be an integer"
@@ -206,29 +240,55 @@ def unknown_keys():
     yield ("four_spoke", "omga"), [3.0], "four_spoke.omga: unknown key (did you mean 'omega'?)", "allowed keys"
     yield ("superball", "bend_angle_deg"), [90], "superball.bend_angle_deg: unknown key", "allowed keys: chi"
     yield ("stress_maps", "alpha_deg"), [0, 1], "stress_maps.alpha_deg: unknown key", "allowed keys: beta_deg"
-    yield ("experiments", "fit_zetas"), True, "experiments.fit_zetas: unknown key (did you mean 'fit_zeta'?)", "allowed keys"
+    yield (
+        ("experiments", "fit_zetas"),
+        True,
+        "experiments.fit_zetas: unknown key (did you mean 'fit_zeta'?)",
+        "allowed keys",
+    )
     yield ("triangle_pulled", "depths"), 9, "triangle_pulled.depths: unknown key", "allowed keys: height"
-    yield (("four_spoke", "omega"), {"start": 3.0, "stop": 7.5, "step": 0.2, "num": 23},
-           "four_spoke.omega.num: unknown key", "allowed keys: start, step, stop")
+    yield (
+        ("four_spoke", "omega"),
+        {"start": 3.0, "stop": 7.5, "step": 0.2, "num": 23},
+        "four_spoke.omega.num: unknown key",
+        "allowed keys: start, step, stop",
+    )
     yield ("mass_study", "Mass"), [68.0], "mass_study.Mass: unknown key (did you mean 'mass'?)", "allowed keys"
 
 
 def misspelt_studies():
-    for wrong, right in (("superbal", "superball"), ("four_spokes", "four_spoke"), ("fourspoke", "four_spoke"),
-                         ("lenght_study", "length_study"), ("mass-study", "mass_study"),
-                         ("triangle_whel", "triangle_wheel"), ("Superball", "superball"), ("stressmaps", "stress_maps"),
-                         ("experiment", "experiments"), ("triangle_puled", "triangle_pulled")):
+    for wrong, right in (
+        ("superbal", "superball"),
+        ("four_spokes", "four_spoke"),
+        ("fourspoke", "four_spoke"),
+        ("lenght_study", "length_study"),
+        ("mass-study", "mass_study"),
+        ("triangle_whel", "triangle_wheel"),
+        ("Superball", "superball"),
+        ("stressmaps", "stress_maps"),
+        ("experiment", "experiments"),
+        ("triangle_puled", "triangle_pulled"),
+    ):
         yield (wrong,), {}, f"{wrong}: unknown key (did you mean {right!r}?)", "allowed keys: "
 
 
 def missing_grid_keys():
     yield ("four_spoke", "omega"), {"start": 3.0, "stop": 7.5}, "four_spoke.omega.step", "missing required key"
-    yield ("four_spoke", "bend_angle_deg"), {"start": 45, "step": 5}, "four_spoke.bend_angle_deg.stop", "missing required key"
+    yield (
+        ("four_spoke", "bend_angle_deg"),
+        {"start": 45, "step": 5},
+        "four_spoke.bend_angle_deg.stop",
+        "missing required key",
+    )
     yield ("superball", "chi"), {"stop": 3.0, "step": 0.1}, "superball.chi.start", "missing required key"
     yield ("length_study", "length"), {"start": 0.25, "stop": 1.0}, "length_study.length.step", "missing required key"
     yield ("stress_maps", "beta_deg"), {}, "stress_maps.beta_deg.start", "missing required key"
-    yield (("triangle_wheel", "vertex_depth_fraction"), {"start": 0.1, "step": 0.1},
-           "triangle_wheel.vertex_depth_fraction.stop", "missing required key")
+    yield (
+        ("triangle_wheel", "vertex_depth_fraction"),
+        {"start": 0.1, "step": 0.1},
+        "triangle_wheel.vertex_depth_fraction.stop",
+        "missing required key",
+    )
 
 
 CATEGORIES = {
@@ -267,9 +327,11 @@ def tally(request):
     counts = collections.OrderedDict((c, [0, 0]) for c in CATEGORIES)  # category -> [generated, rejected and named]
     yield counts
     width = max(map(len, counts))
-    lines = [f"{'category':<{width}}  generated  rejected with key and rule",
-             *(f"{c:<{width}}  {n:>9}  {ok:>9}" for c, (n, ok) in counts.items()),
-             f"{'total':<{width}}  {sum(n for n, _ in counts.values()):>9}  {sum(ok for _, ok in counts.values()):>9}"]
+    lines = [
+        f"{'category':<{width}}  generated  rejected with key and rule",
+        *(f"{c:<{width}}  {n:>9}  {ok:>9}" for c, (n, ok) in counts.items()),
+        f"{'total':<{width}}  {sum(n for n, _ in counts.values()):>9}  {sum(ok for _, ok in counts.values()):>9}",
+    ]
     capture = request.config.pluginmanager.get_plugin("capturemanager")
     with capture.global_and_fixture_disabled():  # shown without -s
         print("\n\nconfig fuzzing summary\n" + "\n".join(lines))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import DEG
 
-from rftcore.geometry import cylinder, four_spoke, superball, superball_radius, triangle_wheel
+from rftcore.model.geometry import cylinder, four_spoke, superball, superball_radius, triangle_wheel
 
 
 def test_four_spoke_matches_appendix_a1_construction():
@@ -17,15 +17,17 @@ def test_four_spoke_matches_appendix_a1_construction():
     s = (np.arange(1, 2 * n, 2) / (2 * n)) * length
     np.testing.assert_allclose(g.x[:n], s)
     np.testing.assert_allclose(g.z[:n], 0.0)
-    np.testing.assert_allclose(g.x[n:2 * n], s * math.cos(math.pi - theta) + length)
-    np.testing.assert_allclose(g.z[n:2 * n], s * math.sin(math.pi - theta))
+    np.testing.assert_allclose(g.x[n : 2 * n], s * math.cos(math.pi - theta) + length)
+    np.testing.assert_allclose(g.z[n : 2 * n], s * math.sin(math.pi - theta))
     # A.1 betainit: 0 on the first bar, -atan(z_end / (x_end - L)) on the second (equal mod pi)
     assert np.allclose(g.beta[:n], 0.0)
     b2 = -math.atan(g.z[2 * n - 1] / (g.x[2 * n - 1] - length))
-    assert np.allclose(np.sin(2 * g.beta[n:2 * n]), math.sin(2 * b2)) and np.allclose(np.cos(2 * g.beta[n:2 * n]), math.cos(2 * b2))
+    assert np.allclose(np.sin(2 * g.beta[n : 2 * n]), math.sin(2 * b2)) and np.allclose(
+        np.cos(2 * g.beta[n : 2 * n]), math.cos(2 * b2)
+    )
     # A.1: tread j is rotated clockwise by j pi / 2 (tread 1 points straight down)
-    np.testing.assert_allclose(g.x[2 * n:2 * n + n], 0.0, atol=1e-15)
-    np.testing.assert_allclose(g.z[2 * n:2 * n + n], -s)
+    np.testing.assert_allclose(g.x[2 * n : 2 * n + n], 0.0, atol=1e-15)
+    np.testing.assert_allclose(g.z[2 * n : 2 * n + n], -s)
     np.testing.assert_allclose(g.length, 2 * length / (2 * n))  # SegLength = L (elbows+1) / NumSegs
     assert g.outer_radius == pytest.approx(2 * length * math.cos((math.pi - theta) / 2))
 
@@ -76,15 +78,18 @@ def test_scaled_geometry_scales_lengths_only():
     assert h.parameters["length"] == pytest.approx(0.3) and h.parameters["bend_angle"] == 2.0
 
 
-@pytest.mark.parametrize("call, field", [
-    (lambda: four_spoke(0.0, 0.1), "bend_angle"),
-    (lambda: four_spoke(7.0, 0.1), "bend_angle"),
-    (lambda: four_spoke(2.0, -0.1), "length"),
-    (lambda: four_spoke(2.0, float("nan")), "length"),
-    (lambda: superball(0.0, 0.1), "chi"),
-    (lambda: superball(1.0, 0.1, 30), "n_segments"),
-    (lambda: triangle_wheel(1.2, 1.0, 0.1), "vertex_depth"),
-])
+@pytest.mark.parametrize(
+    "call, field",
+    [
+        (lambda: four_spoke(0.0, 0.1), "bend_angle"),
+        (lambda: four_spoke(7.0, 0.1), "bend_angle"),
+        (lambda: four_spoke(2.0, -0.1), "length"),
+        (lambda: four_spoke(2.0, float("nan")), "length"),
+        (lambda: superball(0.0, 0.1), "chi"),
+        (lambda: superball(1.0, 0.1, 30), "n_segments"),
+        (lambda: triangle_wheel(1.2, 1.0, 0.1), "vertex_depth"),
+    ],
+)
 def test_bad_design_parameters_name_the_field(call, field):
     with pytest.raises(ValueError, match=field):
         call()

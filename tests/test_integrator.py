@@ -4,16 +4,16 @@ import math
 
 import numpy as np
 import pytest
-from conftest import DEG
 from reference import average_scipy, rhs_numpy
 from scipy.integrate import solve_ivp
 
-from rftcore import Conditions, SolverSettings, four_spoke, simulate
-from rftcore.geometry import WheelGeometry
-from rftcore.integrator import _BI, N_SOLVER, S_ATOL, S_MAX_STEPS, S_REFINE, S_RTOL, S_T_END, S_Z_FLOOR
-from rftcore.engine import run_trajectory
-from rftcore.simulate import _pack
-from rftcore.trajectory import run_path
+from rftcore import Conditions, SolverSettings, simulate
+from rftcore.api.packing import pack
+from rftcore.api.trajectory import run_path
+from rftcore.kernels.batch import run_trajectory
+from rftcore.kernels.integrator import _BI
+from rftcore.kernels.layout import N_SOLVER, S_ATOL, S_MAX_STEPS, S_REFINE, S_RTOL, S_T_END, S_Z_FLOOR
+from rftcore.model.geometry import WheelGeometry
 
 
 def test_continuous_extension_ends_on_the_fifth_order_step():
@@ -24,8 +24,18 @@ def test_continuous_extension_ends_on_the_fifth_order_step():
 
 def sliding_plate():
     """One horizontal plate, not rotating, dragged through the sand: a smooth ODE (v_x > 0 throughout)."""
-    g = WheelGeometry("plate", np.array([0.0]), np.array([0.0]), np.array([0.0]), np.array([0.05]),
-                      np.array([0.0]), np.array([0.0]), False, 0.05, 0.025)
+    g = WheelGeometry(
+        "plate",
+        np.array([0.0]),
+        np.array([0.0]),
+        np.array([0.0]),
+        np.array([0.05]),
+        np.array([0.0]),
+        np.array([0.0]),
+        False,
+        0.05,
+        0.025,
+    )
     c = Conditions(omega=1e-300, mass=2.0, width=0.05, gravity=9.81, initial_axle_height=-0.02)
     return g, c
 
@@ -34,11 +44,21 @@ def test_smooth_problem_matches_solve_ivp():
     g, c = sliding_plate()
     y0 = np.array([1.5, 0.0, 0.0, -0.02, 0.0])
     t_end = 0.05
-    a = _pack([g], [c], SolverSettings())
+    a = pack([g], [c], SolverSettings())
     solver = np.zeros(N_SOLVER)
     solver[[S_T_END, S_RTOL, S_ATOL, S_REFINE, S_MAX_STEPS, S_Z_FLOOR]] = (t_end, 1e-10, 1e-13, 4, 10**6, -10)
-    code, n, t, y, *_ = run_trajectory(y0, solver, a["body_x"], a["body_z"], *(a[k] for k in ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")),
-                                       a["solid"][0], a["params"][0], a["coeffs"][0], 16, 100000)
+    code, n, t, y, *_ = run_trajectory(
+        y0,
+        solver,
+        a["body_x"],
+        a["body_z"],
+        *(a[k] for k in ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")),
+        a["solid"][0],
+        a["params"][0],
+        a["coeffs"][0],
+        16,
+        100000,
+    )
     assert code == 0
     t, y = t[:n], y[:n]
     assert np.all(y[:, 0] > 0.1)  # stays on the smooth branch

@@ -4,7 +4,7 @@ The interrupted run is killed once the first chunk file exists (the tiny
 four-spoke sweep in chunks of two points: four chunk jobs at -c2) and before
 the cube exists. Then: every NetCDF
 under ``results/`` opens whole (atomic writes), a writer killed inside
-``rftcore.io.atomic_path`` leaves only a hidden ``.NAME.*.part`` that no rule,
+``rftcore.output.files.atomic_path`` leaves only a hidden ``.NAME.*.part`` that no rule,
 cube or archive reads, Snakemake refuses to start until ``--unlock``, the
 rerun (``--rerun-incomplete``) runs only the missing chunks, and its chunk
 files are byte-identical and its cubes identical to an uninterrupted run's
@@ -25,7 +25,6 @@ from pathlib import Path
 
 import pytest
 import xarray as xr
-
 from test_workflow import SNAKEMAKE, TINY, planned_jobs, snakemake, workdir
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -58,9 +57,13 @@ def sha256(path: Path) -> str:
 
 def start_killable(path: Path) -> subprocess.Popen:
     env = dict(os.environ, NUMBA_CACHE_DIR=os.environ.get("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache")))
-    return subprocess.Popen([*SNAKEMAKE, "--directory", str(path), "--configfile", str(path / "tiny.yaml"), "-c2",
-                             *TARGETS], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
-                            start_new_session=True)  # its own process group: snakemake and every job it spawns
+    return subprocess.Popen(
+        [*SNAKEMAKE, "--directory", str(path), "--configfile", str(path / "tiny.yaml"), "-c2", *TARGETS],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=env,
+        start_new_session=True,
+    )  # its own process group: snakemake and every job it spawns
 
 
 def kill_group(proc: subprocess.Popen):
@@ -78,11 +81,13 @@ def kill_group(proc: subprocess.Popen):
 
 def killed_writer(target: Path):
     """A process killed by SIGKILL inside atomic_path, after writing half a NetCDF file."""
-    code = ("import os, signal, sys\n"
-            "from rftcore.io import atomic_path\n"
-            "with atomic_path(sys.argv[1]) as tmp:\n"
-            "    tmp.write_bytes(b'\\x89HDF\\r\\n\\x1a\\n' + bytes(512))\n"
-            "    os.kill(os.getpid(), signal.SIGKILL)\n")
+    code = (
+        "import os, signal, sys\n"
+        "from rftcore.output.files import atomic_path\n"
+        "with atomic_path(sys.argv[1]) as tmp:\n"
+        "    tmp.write_bytes(b'\\x89HDF\\r\\n\\x1a\\n' + bytes(512))\n"
+        "    os.kill(os.getpid(), signal.SIGKILL)\n"
+    )
     out = subprocess.run([sys.executable, "-c", code, str(target)], capture_output=True, cwd=ROOT)
     assert out.returncode == -signal.SIGKILL
 
@@ -130,12 +135,16 @@ def test_sigkill_mid_sweep_then_unlock_rerun_gives_the_uninterrupted_cubes(tmp_p
 
     # 4. The rerun keeps the finished chunks and runs the rest (incomplete ones included), then the cube.
     rerun = snakemake(path, "-c2", "--rerun-incomplete", *TARGETS)
-    assert planned_jobs(rerun.stdout + rerun.stderr) == {"sweep_chunk": N_CHUNKS - len(done) + len(incomplete),
-                                                          "sweep_cube": 1}
+    assert planned_jobs(rerun.stdout + rerun.stderr) == {
+        "sweep_chunk": N_CHUNKS - len(done) + len(incomplete),
+        "sweep_cube": 1,
+    }
 
     # 5. Identical to the uninterrupted run: every chunk file byte for byte, every cube but for timestamps.
     reference = reference()
-    assert [p.relative_to(path) for p in chunk_files(path)] == [p.relative_to(reference) for p in chunk_files(reference)]
+    assert [p.relative_to(path) for p in chunk_files(path)] == [
+        p.relative_to(reference) for p in chunk_files(reference)
+    ]
     for p in chunk_files(reference):
         assert sha256(p) == sha256(path / p.relative_to(reference)), p
     for target in TARGETS:
@@ -146,7 +155,7 @@ def test_sigkill_mid_sweep_then_unlock_rerun_gives_the_uninterrupted_cubes(tmp_p
         assert "ok:" in log.read_text()
 
     # The stale .part is still there, hidden: never an output, never archived.
-    from rftcore.archive import INCLUDE, _selected
+    from rftcore.output.archive import INCLUDE, _selected
 
     assert part.exists() and part.name.startswith(".")
     archived = [name for name, _ in _selected(path / "results", INCLUDE, None)]

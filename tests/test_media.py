@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from reference import TABLE_1_1, alpha_numpy
 
-from rftcore.media import GENERIC_SAND, THESIS_ZETA_HAT, Medium
+from rftcore.model.media import GENERIC_SAND, THESIS_ZETA_HAT, Medium
 
 rng = np.random.default_rng(20150601)
 

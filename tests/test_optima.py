@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rftcore.optima import extremum_coordinate, max_angle_rows, tangency_crossings, tangency_sine
+from rftcore.analysis.optima import extremum_coordinate, max_angle_rows, tangency_crossings, tangency_sine
 
 DEG = math.pi / 180
 
@@ -20,12 +20,15 @@ def synthetic_cube(peak_v_deg, peak_p_deg, lengths=(0.25, 0.5)):
     p = np.empty_like(v)
     for i in range(len(lengths)):
         for k in range(omega.size):
-            v[i, :, k] = omega[k] * np.exp(-((theta - peak_v_deg[i][k] * DEG) / 0.4) ** 2) + 0.01 * rng.random(theta.size)
-            p[i, :, k] = omega[k] * np.exp(-((theta - peak_p_deg[i][k] * DEG) / 0.4) ** 2)
+            v[i, :, k] = omega[k] * np.exp(-(((theta - peak_v_deg[i][k] * DEG) / 0.4) ** 2)) + 0.01 * rng.random(
+                theta.size
+            )
+            p[i, :, k] = omega[k] * np.exp(-(((theta - peak_p_deg[i][k] * DEG) / 0.4) ** 2))
     dims = ("length", "bend_angle", "omega")
-    return xr.Dataset({"v_avg": (dims, v), "power_avg": (dims, p), "thesis_v_avg": (dims, v),
-                       "thesis_power_avg": (dims, p)},
-                      coords={"length": ("length", list(lengths), {"units": "m"}), "bend_angle": theta, "omega": omega})
+    return xr.Dataset(
+        {"v_avg": (dims, v), "power_avg": (dims, p), "thesis_v_avg": (dims, v), "thesis_power_avg": (dims, p)},
+        coords={"length": ("length", list(lengths), {"units": "m"}), "bend_angle": theta, "omega": omega},
+    )
 
 
 def test_extremum_coordinate_matches_numpy_argmax():
@@ -65,8 +68,9 @@ def test_tangency_sine_of_analytic_fields():
     v = xr.DataArray(xx + yy + 1.0, coords=coords, dims=("a", "b"))
     parallel = tangency_sine(v, v**2 + 3, "a", "b")  # P a function of v: gradients parallel everywhere
     np.testing.assert_allclose(parallel.values, 0.0, atol=1e-10)
-    perpendicular = tangency_sine(xr.DataArray(xx, coords=coords, dims=("a", "b")),
-                                  xr.DataArray(yy, coords=coords, dims=("a", "b")), "a", "b")
+    perpendicular = tangency_sine(
+        xr.DataArray(xx, coords=coords, dims=("a", "b")), xr.DataArray(yy, coords=coords, dims=("a", "b")), "a", "b"
+    )
     np.testing.assert_allclose(abs(perpendicular.values), 1.0)
 
 

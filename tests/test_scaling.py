@@ -7,7 +7,7 @@ import pytest
 from conftest import DEG
 
 from rftcore import Conditions, SolverSettings, four_spoke, superball
-from rftcore.scaling import ScaleFactors, similar_conditions, similar_pair
+from rftcore.api.similarity import ScaleFactors, similar_conditions, similar_pair
 
 rng = np.random.default_rng(2015)
 
@@ -44,8 +44,9 @@ def test_four_spoke_collapse_at_tight_tolerances(k):
     f = ScaleFactors(*rng.uniform(0.3, 3.0, 3))
     theta = rng.uniform(100, 260) * DEG
     c = Conditions(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=rng.uniform(-2, 4))
-    solver = SolverSettings(averaging="exact", rtol=1e-9, atol=1e-12, exact_turns=4.0, steady_rtol=0.99,
-                            direction_smoothing=1e-3)
+    solver = SolverSettings(
+        averaging="exact", rtol=1e-9, atol=1e-12, exact_turns=4.0, steady_rtol=0.99, direction_smoothing=1e-3
+    )
     err_v, err_p = pair(four_spoke(theta, 0.1), c, f, solver)
     assert err_v < 1e-8 and err_p < 1e-8
 
@@ -56,8 +57,9 @@ def test_superball_collapse_at_tight_tolerances(k):
     chi = rng.uniform(0.4, 2.5)
     c = Conditions(omega=1.0, mass=5.0, width=0.15, drawbar=rng.uniform(-2, 2))
     # the law maps whole trajectories, settled or not: the periodicity check is relaxed to compare any window
-    solver = SolverSettings(averaging="exact", rtol=1e-9, atol=1e-12, duration=6 * 2 * math.pi, contact_smoothing=1e-3,
-                            steady_rtol=0.99)
+    solver = SolverSettings(
+        averaging="exact", rtol=1e-9, atol=1e-12, duration=6 * 2 * math.pi, contact_smoothing=1e-3, steady_rtol=0.99
+    )
     err_v, err_p = pair(superball(chi, 0.1, 120), c, f, solver)
     assert err_v < 1e-8 and err_p < 1e-8
 

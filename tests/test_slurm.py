@@ -23,17 +23,21 @@ from pathlib import Path
 
 import pytest
 import xarray as xr
-
 from slurm_cluster import install_packages, single_node_cluster, why_unavailable
-from test_workflow import ROOT, STUDIES, TINY, snakemake, workdir
+from test_workflow import ROOT, SWEEP_STUDIES, TINY, snakemake, workdir
 
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 PROFILE = ROOT / "profiles/slurm"
-CUBES = [f"results/{study}/cube.nc" for study in STUDIES]
+CUBES = [f"results/{study}/cube.nc" for study in SWEEP_STUDIES]
 BROKEN = "results/four_spoke/chunks/0099.nc"  # chunk 99 of a one-chunk sweep: the job raises IndexError
-TEST_CLUSTER = ("--profile", str(PROFILE),
-                "--slurm-status-command", "squeue",             # no slurmdbd here, so no sacct
-                "--slurm-init-seconds-before-status-checks", "5")
+TEST_CLUSTER = (
+    "--profile",
+    str(PROFILE),
+    "--slurm-status-command",
+    "squeue",  # no slurmdbd here, so no sacct
+    "--slurm-init-seconds-before-status-checks",
+    "5",
+)
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +71,7 @@ def test_a_failing_job_fails_the_workflow_and_names_its_logs(slurm_run):
     _, _, out = slurm_run
     text = out.stdout + out.stderr
     assert out.returncode != 0, text[-3000:]
-    error = text[text.index("Error in rule sweep_chunk"):]
+    error = text[text.index("Error in rule sweep_chunk") :]
     assert "results/logs/four_spoke/chunk_0099.log" in error, error  # the rule's log
     slurm_log = re.search(r"\S*/slurm_logs/rule_sweep_chunk/four_spoke_0099/\d+\.log", error)
     assert slurm_log, error  # the SLURM job's log, kept because the job failed
@@ -80,14 +84,14 @@ def test_every_other_job_ran_on_slurm_and_completed(slurm, slurm_run):
     jobs = re.findall(r"submitted with SLURM jobid (\d+)", text)
     # the cache warm-up, one chunk per study (chunk_size 5000 from the profile), one cube (group) job per
     # study, and the broken chunk
-    assert len(jobs) == 1 + 2 * len(STUDIES) + 1, text[-3000:]
+    assert len(jobs) == 1 + 2 * len(SWEEP_STUDIES) + 1, text[-3000:]
     states = slurm.run("squeue", "--noheader", "--states=all", "--format=%T", "--jobs", ",".join(jobs)).stdout
     assert sorted(states.split()) == ["COMPLETED"] * (len(jobs) - 1) + ["FAILED"], states
 
 
 def test_cubes_on_slurm_equal_the_local_ones(slurm_run):
     local, remote, _ = slurm_run
-    for study in STUDIES:
+    for study in SWEEP_STUDIES:
         cube = f"results/{study}/cube.nc"
         with xr.open_dataset(local / cube) as a, xr.open_dataset(remote / cube) as b:
             assert json.loads(b.attrs["config_json"])["chunk_size"] == 5000 and b.attrs["date_created"]

@@ -70,21 +70,37 @@ def test_sweep_mixes_good_and_failed_points_and_is_thread_independent(wheel):
     assert np.isnan(one["v_avg"][1]) and np.isfinite(one["v_avg"][[0, 2]]).all()
 
 
-@pytest.mark.parametrize("kwargs, field", [
-    ({"rtol": 0.0}, "rtol"), ({"rtol": 1.0}, "rtol"), ({"atol": -1.0}, "atol"), ({"crossings": (6, 3)}, "crossings"),
-    ({"averaging": "mean"}, "averaging"), ({"duration": float("nan")}, "duration"), ({"refine": 0}, "refine"),
-    ({"steady_rtol": 2.0}, "steady_rtol"), ({"contact_smoothing": -1.0}, "contact_smoothing"),
-    ({"direction_smoothing": float("nan")}, "direction_smoothing"),
-])
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"rtol": 0.0}, "rtol"),
+        ({"rtol": 1.0}, "rtol"),
+        ({"atol": -1.0}, "atol"),
+        ({"crossings": (6, 3)}, "crossings"),
+        ({"averaging": "mean"}, "averaging"),
+        ({"duration": float("nan")}, "duration"),
+        ({"refine": 0}, "refine"),
+        ({"steady_rtol": 2.0}, "steady_rtol"),
+        ({"contact_smoothing": -1.0}, "contact_smoothing"),
+        ({"direction_smoothing": float("nan")}, "direction_smoothing"),
+    ],
+)
 def test_bad_solver_settings_name_the_field(wheel, kwargs, field):
     with pytest.raises(ValueError, match=field):
         simulate(*wheel, SolverSettings(**kwargs))
 
 
-@pytest.mark.parametrize("kwargs, field", [
-    ({"mass": -1.0}, "mass"), ({"mass": float("nan")}, "mass"), ({"width": 0.0}, "width"),
-    ({"omega": float("inf")}, "omega"), ({"gravity": 0.0}, "gravity"), ({"spring_mass": -1.0}, "spring_mass"),
-])
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"mass": -1.0}, "mass"),
+        ({"mass": float("nan")}, "mass"),
+        ({"width": 0.0}, "width"),
+        ({"omega": float("inf")}, "omega"),
+        ({"gravity": 0.0}, "gravity"),
+        ({"spring_mass": -1.0}, "spring_mass"),
+    ],
+)
 def test_bad_conditions_name_the_field(wheel, kwargs, field):
     g, c = wheel
     bad = Conditions(**{**c.__dict__, **kwargs})
@@ -96,9 +112,10 @@ _RUN_ONE = """
 import json, math
 from rftcore import Conditions, SolverSettings, four_spoke, simulate, superball
 deg = math.pi / 180
-runs = [simulate(four_spoke(150 * deg, 0.1), Conditions(omega=25 * deg, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)),
-        simulate(superball(1.5, 0.1, 80), Conditions(omega=1.0, mass=5.0, width=0.15), SolverSettings(duration=8.0,
-                 contact_smoothing=1e-3))]
+mars = Conditions(omega=25 * deg, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)
+runs = [simulate(four_spoke(150 * deg, 0.1), mars),
+        simulate(superball(1.5, 0.1, 80), Conditions(omega=1.0, mass=5.0, width=0.15),
+                 SolverSettings(duration=8.0, contact_smoothing=1e-3))]
 print(json.dumps([[r.n_steps, r.v_avg.hex(), r.power_avg.hex()] for r in runs]))
 """
 
@@ -110,8 +127,10 @@ def test_compiled_and_cached_kernels_give_identical_numbers(tmp_path):
     """
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
     root = Path(__file__).resolve().parents[1]
-    runs = [subprocess.run([sys.executable, "-c", _RUN_ONE], env=env, cwd=root, capture_output=True, text=True, check=True)
-            for _ in range(2)]
+    runs = [
+        subprocess.run([sys.executable, "-c", _RUN_ONE], env=env, cwd=root, capture_output=True, text=True, check=True)
+        for _ in range(2)
+    ]
     fresh, cached = (json.loads(r.stdout) for r in runs)
     assert fresh == cached
     assert any((tmp_path / "cache").rglob("*.nbi"))  # the second run did load a cache

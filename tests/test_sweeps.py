@@ -6,25 +6,28 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
+from test_config import SCHEMA
 
 from rftcore import Conditions, four_spoke, simulate, superball
+from rftcore.api.cubes import merge_chunks, point_inputs, run_chunk, transient_bias
 from rftcore.config import validate_config
-from rftcore.status import Status
-from rftcore.io import write_netcdf
-from rftcore.sweeps import merge_chunks, point_inputs, run_chunk, sweep_spec, write_chunk
-
-from test_config import SCHEMA
+from rftcore.model.status import Status
+from rftcore.output.netcdf import write_netcdf
+from rftcore.studies.sweep_cubes import sweep_spec, write_chunk, write_cube
 
 DEG = math.pi / 180
 
 
 @pytest.fixture(scope="module")
 def tiny():
-    return validate_config({
-        "solver": {"exact_turns": 6},
-        "four_spoke": {"bend_angle_deg": [150, 230], "omega": [4.0, 6.0], "length": [0.2, 0.3], "mass": 30.0},
-        "superball": {"chi": [0.7, 2.0], "omega": [5.0], "radius": 0.2, "n_segments": 40},
-    }, SCHEMA)
+    return validate_config(
+        {
+            "solver": {"exact_turns": 6},
+            "four_spoke": {"bend_angle_deg": [150, 230], "omega": [4.0, 6.0], "length": [0.2, 0.3], "mass": 30.0},
+            "superball": {"chi": [0.7, 2.0], "omega": [5.0], "radius": 0.2, "n_segments": 40},
+        },
+        SCHEMA,
+    )
 
 
 def test_dimensions_follow_the_config(tiny):
@@ -43,8 +46,9 @@ def test_chunk_equals_direct_simulation(tiny):
     chunk = run_chunk(spec, 2, 5, progress=False)
     for index in (2, 4):
         p = spec.point(index)
-        direct = simulate(four_spoke(p["bend_angle"], p["length"]),
-                          Conditions(omega=p["omega"], mass=30.0, width=0.01), spec.solver)
+        direct = simulate(
+            four_spoke(p["bend_angle"], p["length"]), Conditions(omega=p["omega"], mass=30.0, width=0.01), spec.solver
+        )
         row = chunk.sel(point=index)
         assert int(row["status"]) == direct.status
         assert float(row["v_avg"]) == direct.v_avg and float(row["power_avg"]) == direct.power_avg
@@ -67,7 +71,8 @@ def test_merged_cube_has_units_provenance_and_status_flags(tiny, tmp_path):
     for i, (a, b) in enumerate(spec.chunks(5)):
         paths.append(tmp_path / f"{i}.nc")
         write_chunk(spec, a, b, paths[-1])
-    cube = merge_chunks(spec, paths[::-1], tiny, "abc123")  # order of the files does not matter
+    write_cube("four_spoke", tiny, paths[::-1], tmp_path / "merged.nc", git_rev="abc123")  # any order of the files
+    cube = xr.load_dataset(tmp_path / "merged.nc")
     assert cube["v_avg"].dims == ("length", "bend_angle", "omega")
     for name in ("length", "bend_angle", "omega"):
         assert cube[name].attrs["units"] and cube[name].attrs["long_name"]
@@ -95,19 +100,22 @@ def test_missing_or_repeated_chunk_is_an_error(tiny, tmp_path):
     write_chunk(spec, 0, 4, a)
     write_chunk(spec, 3, 8, b)
     with pytest.raises(ValueError, match="expected 0..7 once each"):
-        merge_chunks(spec, [a], tiny)
+        merge_chunks(spec, [xr.load_dataset(a)])
     with pytest.raises(ValueError, match="once each"):
-        merge_chunks(spec, [a, b], tiny)
+        merge_chunks(spec, [xr.load_dataset(p) for p in (a, b)])
 
 
 def test_transient_flag_compares_the_two_averages():
-    from rftcore.sweeps import transient_bias
-
-    cube = xr.Dataset({
-        "status": ("x", [0, 0, 0, 1]), "thesis_status": ("x", [0, 0, 0, 0]),
-        "v_avg": ("x", [1.0, 1.0, 1.0, np.nan]), "thesis_v_avg": ("x", [1.005, 1.02, 1.0, 1.0]),
-        "power_avg": ("x", [10.0, 10.0, 10.0, np.nan]), "thesis_power_avg": ("x", [10.0, 10.0, 10.5, 10.0]),
-    })
+    cube = xr.Dataset(
+        {
+            "status": ("x", [0, 0, 0, 1]),
+            "thesis_status": ("x", [0, 0, 0, 0]),
+            "v_avg": ("x", [1.0, 1.0, 1.0, np.nan]),
+            "thesis_v_avg": ("x", [1.005, 1.02, 1.0, 1.0]),
+            "power_avg": ("x", [10.0, 10.0, 10.0, np.nan]),
+            "thesis_power_avg": ("x", [10.0, 10.0, 10.5, 10.0]),
+        }
+    )
     assert transient_bias(cube, 0.01).values.tolist() == [0, 1, 1, 0]
 
 

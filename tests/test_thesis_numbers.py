@@ -40,7 +40,7 @@ def test_table_2_4_does_not_depend_on_duration(mars_earth):
 
 
 def test_engine_check_uses_the_table_2_3_inputs(mars_earth):
-    from rftcore.checks import table_2_3
+    from rftcore.analysis.engine_tables import table_2_3
 
     wheels = table_2_3()
     for name, (g, c) in zip(("mars", "earth"), mars_earth):

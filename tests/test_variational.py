@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rftcore import variational as v
-from rftcore.media import EARTH_GRAVITY, GENERIC_SAND, Medium
+from rftcore.analysis import variational as v
+from rftcore.model.media import GENERIC_SAND, Medium
+from rftcore.model.units import EARTH_GRAVITY
+from rftcore.studies.triangle_pulled import write_triangle_pulled
 
 H = 1.0
 D = 0.07
@@ -36,6 +38,7 @@ def direct():
 
 # --- the drag function -------------------------------------------------------------------------
 
+
 def test_pulled_drag_matches_medium_and_its_derivatives():
     drag = v.pulled_drag()
     p = np.concatenate([np.linspace(-12, 12, 241), [0.0, 1e-3, -7.5]])
@@ -56,6 +59,7 @@ def test_resisting_force_is_positive_for_every_orientation():
 
 # --- solver 1: Euler-Lagrange ------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("measure", v.MEASURES)
 def test_euler_lagrange_residual_and_legendre(el, measure):
     curve = el[measure]
@@ -75,7 +79,8 @@ def test_euler_lagrange_residual_and_legendre(el, measure):
 def test_max_ratio_optimum_is_self_consistent(el, measure):
     curve = el[measure]
     assert curve.multiplier == pytest.approx(curve.torque / curve.force_x, rel=1e-11)  # lambda = centre of pressure
-    assert curve.vertex_depth_fraction * H == pytest.approx(curve.multiplier, abs=1e-12)  # the corner sits at z = lambda
+    # the corner sits at z = lambda
+    assert curve.vertex_depth_fraction * H == pytest.approx(curve.multiplier, abs=1e-12)
     F, tau = v.polygon_loads(curve.depth, curve.psi, D, curve.drag, measure)
     assert (F, tau) == pytest.approx((curve.force_x, curve.torque), rel=1e-12)
 
@@ -120,6 +125,7 @@ def test_no_random_curve_beats_the_euler_lagrange_ratio(el, measure):
 
 # --- solver 2 against solver 1 ------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("measure", v.MEASURES)
 def test_direct_and_euler_lagrange_agree(el, direct, measure):
     a, b = el[measure], direct[measure]
@@ -132,7 +138,7 @@ def test_direct_and_euler_lagrange_agree(el, direct, measure):
     assert b.ratio <= a.ratio * (1 + 1e-12)
     g = a.drag.integrand(np.tan(np.linspace(-math.atan(a.max_slope), math.atan(a.max_slope), 2001)), measure)
     deficit = b.torque - lam * b.force_x
-    assert -1e-9 * a.torque <= deficit <= D * (g.max() - g.min()) * (lam + dz / 2) * dz ** 2 / 8
+    assert -1e-9 * a.torque <= deficit <= D * (g.max() - g.min()) * (lam + dz / 2) * dz**2 / 8
     # The discrete corner sits at a node next to lambda; psi differs by the misplaced part of one cell.
     assert abs(b.vertex_depth_fraction - a.vertex_depth_fraction) <= dz / H + 1e-12
     p_top = a.slope[0]
@@ -150,7 +156,7 @@ def test_force_target_mode_both_solvers():
     top = v.euler_lagrange_curve(H, D, "dz", n_cells=50)
     g_top, g_bot = drag.integrand(top.slope[0], "dz"), drag.integrand(top.slope[-1], "dz")
     lam = 0.4 * H
-    target = D * (g_top * lam ** 2 + g_bot * (H ** 2 - lam ** 2)) / 2  # the F_x that puts the corner at 0.4 H
+    target = D * (g_top * lam**2 + g_bot * (H**2 - lam**2)) / 2  # the F_x that puts the corner at 0.4 H
     a = v.euler_lagrange_curve(H, D, "dz", force_target=target)
     b = v.direct_curve(H, D, "dz", force_target=target, n_cells=N_DIRECT)
     assert a.force_x == pytest.approx(target, rel=1e-12)
@@ -165,6 +171,7 @@ def test_force_target_mode_both_solvers():
 
 
 # --- the pulled triangle -------------------------------------------------------------------------
+
 
 def _bars(width, depth):
     """(alpha, length, z-extent, depth of its ends) of the two bars, from the medium directly."""
@@ -183,19 +190,19 @@ def test_pulled_triangle_segment_forces_match_closed_form(width, depth):
     Fc, tauc = v.pulled_triangle_closed_form(H, width, D, depth, "ds")
     # Independent closed form of eqs. 2.18-2.19 with ds = (L / dz) dz on each straight bar.
     bars = _bars(width, depth)
-    F_ref = sum(a * D * (L / dz) * (z1 ** 2 - z0 ** 2) / 2 for a, L, dz, z0, z1 in bars)
-    tau_ref = sum(a * D * (L / dz) * (z1 ** 3 - z0 ** 3) / 3 for a, L, dz, z0, z1 in bars)
+    F_ref = sum(a * D * (L / dz) * (z1**2 - z0**2) / 2 for a, L, dz, z0, z1 in bars)
+    tau_ref = sum(a * D * (L / dz) * (z1**3 - z0**3) / 3 for a, L, dz, z0, z1 in bars)
     assert (Fc, tauc) == pytest.approx((F_ref, tau_ref), rel=1e-13)
     assert F == pytest.approx(F_ref, rel=1e-12)  # the midpoint rule is exact for z
     # For z^2 each segment of z-extent h misses h^3/12: exactly alpha D L dz^2 / (12 n^2) per bar.
-    tau_mid = tau_ref - sum(a * D * L * dz ** 2 / (12 * n ** 2) for a, L, dz, z0, z1 in bars)
+    tau_mid = tau_ref - sum(a * D * L * dz**2 / (12 * n**2) for a, L, dz, z0, z1 in bars)
     assert tau == pytest.approx(tau_mid, rel=1e-12)
 
 
 def test_straight_vertical_bar_closed_form():
     a = float(alpha_x(math.pi / 2))
     F, tau = v.pulled_triangle_closed_form(H, 0.0, D, 0.37, "ds")
-    assert (F, tau) == pytest.approx((a * D * H ** 2 / 2, a * D * H ** 3 / 3), rel=1e-13)
+    assert (F, tau) == pytest.approx((a * D * H**2 / 2, a * D * H**3 / 3), rel=1e-13)
     assert F / tau == pytest.approx(1.5 / H, rel=1e-13)
     Fdz, taudz = v.pulled_triangle_closed_form(H, 0.0, D, 0.37, "dz")
     assert (Fdz, taudz) == pytest.approx((F, tau), rel=1e-13)  # ds = dz on a vertical line
@@ -209,7 +216,7 @@ def test_pulled_triangle_scaling_laws():
     F2, tau2 = v.pulled_triangle_loads(H, 0.2, 3 * D, 0.4)
     assert (F2, tau2) == pytest.approx((3 * F, 3 * tau), rel=1e-13)  # linear in the tread width
     Fs, taus = v.pulled_triangle_loads(2.5 * H, 0.5, D, 1.0)  # geometrically similar, B = 2.5
-    assert (Fs, taus) == pytest.approx((2.5 ** 2 * F, 2.5 ** 3 * tau), rel=1e-12)
+    assert (Fs, taus) == pytest.approx((2.5**2 * F, 2.5**3 * tau), rel=1e-12)
     Fm, taum = v.pulled_triangle_loads(H, 0.2, D, 0.4, gravity=3.71)
     assert (Fm, taum) == pytest.approx((F * 3.71 / EARTH_GRAVITY, tau * 3.71 / EARTH_GRAVITY), rel=1e-12)  # zeta ~ g
 
@@ -217,7 +224,8 @@ def test_pulled_triangle_scaling_laws():
 def test_mirror_symmetry_only_without_the_asymmetric_term():
     sym = Medium("symmetric", GENERIC_SAND.A, GENERIC_SAND.B, GENERIC_SAND.C, np.zeros((3, 2)))
     assert v.pulled_triangle_loads(H, 0.25, D, 0.4, medium=sym) == pytest.approx(
-        v.pulled_triangle_loads(H, -0.25, D, 0.4, medium=sym), rel=1e-13)
+        v.pulled_triangle_loads(H, -0.25, D, 0.4, medium=sym), rel=1e-13
+    )
     Fp, _ = v.pulled_triangle_loads(H, 0.25, D, 0.4)
     Fm, _ = v.pulled_triangle_loads(H, -0.25, D, 0.4)
     assert abs(Fp - Fm) > 1e-3 * Fp  # the generic sand's D_{1,0} term tells the two sides apart
@@ -226,7 +234,7 @@ def test_mirror_symmetry_only_without_the_asymmetric_term():
 def test_printed_beta_turns_every_element_by_90_degrees():
     F, _ = v.pulled_triangle_loads(H, 0.0, D, 0.5, beta_convention="printed")
     a_flat = float(alpha_x(0.0))  # eq. 2.20 as printed: a vertical bar is treated as a horizontal plate
-    assert F == pytest.approx(a_flat * D * H ** 2 / 2, rel=1e-12)
+    assert F == pytest.approx(a_flat * D * H**2 / 2, rel=1e-12)
 
 
 def test_pulled_triangle_dataset():
@@ -253,8 +261,9 @@ def test_default_width_is_the_variational_result():
 
 # --- datasets, driver ----------------------------------------------------------------------------
 
+
 def test_optimum_curve_dataset_and_driver(tmp_path):
-    paths = v.write_triangle_pulled(tmp_path, n_depths=5, segments_per_bar=8, n_cells_el=60, n_cells_direct=16)
+    paths = write_triangle_pulled(tmp_path, n_depths=5, segments_per_bar=8, n_cells_el=60, n_cells_direct=16)
     for key in ("pulled", "optimum_curve", "fig_2_17", "fig_2_19", "fig_2_20", "summary_csv", "summary_md"):
         assert paths[key].exists() and paths[key].stat().st_size > 0
     for key in ("fig_2_17", "fig_2_19", "fig_2_20"):
@@ -266,7 +275,9 @@ def test_optimum_curve_dataset_and_driver(tmp_path):
     assert curves["psi_direct"].dims == ("measure", "depth") and curves["depth"].size == 17
     assert curves["psi_direct"].encoding.get("zlib") and pulled["F_x"].encoding.get("zlib")
     el_dz = v.euler_lagrange_curve(H, D, "dz", n_cells=60)
-    np.testing.assert_allclose(curves["psi_euler_lagrange"].isel(measure=0), el_dz.sample(curves["depth"].values), atol=1e-12)
+    np.testing.assert_allclose(
+        curves["psi_euler_lagrange"].isel(measure=0), el_dz.sample(curves["depth"].values), atol=1e-12
+    )
     assert curves.attrs["width_fraction_euler_lagrange_dz"] == pytest.approx(el_dz.width_fraction, rel=1e-12)
     assert pulled.attrs["width"] == pytest.approx(el_dz.width_fraction * H, rel=1e-12)
     lines = paths["summary_csv"].read_text().splitlines()

@@ -18,16 +18,20 @@ import pytest
 import xarray as xr
 import yaml
 
-from rftcore.layout import OUTPUTS, outputs
+from rftcore import studies
+from rftcore.config import validate_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile")]
-STUDIES = ("four_spoke", "length_study", "mass_study", "superball", "triangle_wheel")
+SWEEP_STUDIES = ("four_spoke", "length_study", "mass_study", "superball", "triangle_wheel")
 TINY = {
     "chunk_size": 5,
     "solver": {"exact_turns": 5},
-    "stress_maps": {"beta_deg": {"start": -90, "stop": 90, "step": 30}, "gamma_deg": {"start": -90, "stop": 90, "step": 30},
-                    "gamma_extended_deg": {"start": -90, "stop": 270, "step": 45}},
+    "stress_maps": {
+        "beta_deg": {"start": -90, "stop": 90, "step": 30},
+        "gamma_deg": {"start": -90, "stop": 90, "step": 30},
+        "gamma_extended_deg": {"start": -90, "stop": 270, "step": 45},
+    },
     "four_spoke": {"bend_angle_deg": [120, 160, 200, 240], "omega": [4.0, 6.0], "length": 0.2, "mass": 30.0},
     "length_study": {"bend_angle_deg": [150, 230], "omega": [4.0, 6.0], "length": [0.15, 0.2], "mass": 30.0},
     "mass_study": {"bend_angle_deg": [150, 230], "omega": [5.0], "length": 0.2, "mass": [30.0, 40.0]},
@@ -35,9 +39,20 @@ TINY = {
     "triangle_wheel": {"vertex_depth_fraction": [0.3, 0.6], "omega": [5.0], "height": 0.3, "width": 0.05, "mass": 30.0},
     "triangle_pulled": {"n_depths": 5, "segments_per_bar": 5},
     "animations": {"frames": 3, "dpi": 30},
-    "scaling": {"tight_rtol": 1e-6, "tight_atol": 1e-9, "tight_turns": 3.0, "figure_points": 200, "n_random": 2,
-                "collapse_tight_rtol_four_spoke": 1e-5, "collapse_tight_rtol_superball": 1e-6, "superball_segments": 40,
-                "zeta_factors": [1.0, 10.0], "cylinder_segments": 200, "cylinder_turns": 2.0, "cylinder_rtol": 1e-4},
+    "scaling": {
+        "tight_rtol": 1e-6,
+        "tight_atol": 1e-9,
+        "tight_turns": 3.0,
+        "figure_points": 200,
+        "n_random": 2,
+        "collapse_tight_rtol_four_spoke": 1e-5,
+        "collapse_tight_rtol_superball": 1e-6,
+        "superball_segments": 40,
+        "zeta_factors": [1.0, 10.0],
+        "cylinder_segments": 200,
+        "cylinder_turns": 2.0,
+        "cylinder_rtol": 1e-4,
+    },
     "experiments": {"n_drawbar": 2, "n_drawbar_cylinder": 2, "fit_zeta": False, "cylinder_treatments": False},
 }
 
@@ -51,8 +66,13 @@ def workdir(path: Path, overrides: dict) -> Path:
 
 def snakemake(path: Path, *args, check=True):
     env = dict(os.environ, NUMBA_CACHE_DIR=os.environ.get("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache")))
-    proc = subprocess.run([*SNAKEMAKE, "--directory", str(path), "--configfile", str(path / "tiny.yaml"), *args],
-                          capture_output=True, text=True, env=env, timeout=900)
+    proc = subprocess.run(
+        [*SNAKEMAKE, "--directory", str(path), "--configfile", str(path / "tiny.yaml"), *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=900,
+    )
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
     return proc
@@ -66,16 +86,17 @@ def tiny_run(tmp_path_factory):
 
 
 def test_every_study_output_exists(tiny_run):
-    config = yaml.safe_load((tiny_run / "tiny.yaml").read_text())
-    for study in OUTPUTS:
-        names = outputs(study, {"experiments": {"fit_zeta": config["experiments"]["fit_zeta"]}})
-        for name in names:
-            assert (tiny_run / "results" / study / name).stat().st_size > 0, f"{study}/{name}"
+    config = validate_config(
+        yaml.safe_load((tiny_run / "tiny.yaml").read_text()), ROOT / "workflow/schemas/config.schema.yaml"
+    )
+    for study in studies.STUDIES:
+        for path in studies.products(study, config, root=str(tiny_run / "results")):
+            assert Path(path).stat().st_size > 0, path
     assert (tiny_run / "results/engine/table_2_4.md").exists()
 
 
 def test_archive_verifies_and_gives_the_cubes_back(tiny_run):
-    from rftcore.archive import open_archive, verify_archive
+    from rftcore.output.archive import open_archive, verify_archive
 
     (archive,) = (tiny_run / "results/archive").glob("rft-wheels-*.tar.gz")
     assert verify_archive(archive) == []
@@ -94,11 +115,16 @@ def test_report_embeds_every_figure_and_the_scorecard(tiny_run):
     assert rows[0].startswith("quantity,source,thesis,ours") and len(rows) > 20
 
 
-@pytest.mark.parametrize("study, dims", [("four_spoke", ("bend_angle", "omega")),
-                                         ("length_study", ("length", "bend_angle", "omega")),
-                                         ("mass_study", ("mass", "bend_angle", "omega")),
-                                         ("superball", ("chi", "omega")),
-                                         ("triangle_wheel", ("vertex_depth_fraction", "omega"))])
+@pytest.mark.parametrize(
+    "study, dims",
+    [
+        ("four_spoke", ("bend_angle", "omega")),
+        ("length_study", ("length", "bend_angle", "omega")),
+        ("mass_study", ("mass", "bend_angle", "omega")),
+        ("superball", ("chi", "omega")),
+        ("triangle_wheel", ("vertex_depth_fraction", "omega")),
+    ],
+)
 def test_cubes_have_dimensions_attributes_and_finite_ok_values(tiny_run, study, dims):
     with xr.open_dataset(tiny_run / f"results/{study}/cube.nc") as cube:
         assert cube["v_avg"].dims == dims
@@ -122,9 +148,12 @@ def test_rerun_with_no_change_runs_nothing(tiny_run):
 
 def test_one_and_two_cores_give_identical_cubes(tiny_run, tmp_path):
     path = workdir(tmp_path, TINY)
-    snakemake(path, "-c1", *[f"results/{s}/cube.nc" for s in STUDIES])
-    for study in STUDIES:
-        with xr.open_dataset(tiny_run / f"results/{study}/cube.nc") as a, xr.open_dataset(path / f"results/{study}/cube.nc") as b:
+    snakemake(path, "-c1", *[f"results/{s}/cube.nc" for s in SWEEP_STUDIES])
+    for study in SWEEP_STUDIES:
+        with (
+            xr.open_dataset(tiny_run / f"results/{study}/cube.nc") as a,
+            xr.open_dataset(path / f"results/{study}/cube.nc") as b,
+        ):
             xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())  # data and variable attributes
 
 
@@ -149,7 +178,9 @@ def test_a_config_change_reruns_only_its_study(tiny_run, tmp_path):
     out = snakemake(path, "-n", "-c1")
     jobs = planned_jobs(out.stdout + out.stderr)
     n_chunks = len(list((tiny_run / "results/mass_study/chunks").glob("*.nc")))
-    assert jobs == {"sweep_chunk": n_chunks, "sweep_cube": 1, "mass_study": 1, "report": 1, "archive": 1, "all": 1}, out.stdout
+    assert jobs == {"sweep_chunk": n_chunks, "sweep_cube": 1, "mass_study": 1, "report": 1, "archive": 1, "all": 1}, (
+        out.stdout
+    )
 
 
 def test_full_default_dag_dry_run(tmp_path):
@@ -158,9 +189,24 @@ def test_full_default_dag_dry_run(tmp_path):
     text = out.stdout + out.stderr
     jobs = planned_jobs(text)
     assert jobs["sweep_chunk"] == 8 + 6 + 2 + 1 + 1  # length, mass, four-spoke, superball, triangle: 1000-point chunks
-    for rule in ("engine_check", "stress_maps", "four_spoke", "length_study", "mass_study", "superball", "sweep_chunk",
-                 "sweep_cube", "warm_numba_cache", "triangle_pulled", "triangle_wheel", "experiments", "animations", "scaling",
-                 "report", "archive"):
+    for rule in (
+        "engine_check",
+        "stress_maps",
+        "four_spoke",
+        "length_study",
+        "mass_study",
+        "superball",
+        "sweep_chunk",
+        "sweep_cube",
+        "warm_numba_cache",
+        "triangle_pulled",
+        "triangle_wheel",
+        "experiments",
+        "animations",
+        "scaling",
+        "report",
+        "archive",
+    ):
         assert rule in text
 
 
@@ -173,11 +219,14 @@ def test_lint_has_no_warning_but_the_environment_one(tmp_path):
     assert not others, text
 
 
-@pytest.mark.parametrize("overrides, named", [
-    ({"mass_study": {"mass": [68.0, -100.0]}}, "mass_study.mass[1] = -100.0"),
-    ({"solver": {"rtol": "tight"}}, "solver.rtol = 'tight'"),
-    ({"superbal": {"chi": [1.0]}}, "superbal: unknown key"),
-])
+@pytest.mark.parametrize(
+    "overrides, named",
+    [
+        ({"mass_study": {"mass": [68.0, -100.0]}}, "mass_study.mass[1] = -100.0"),
+        ({"solver": {"rtol": "tight"}}, "solver.rtol = 'tight'"),
+        ({"superbal": {"chi": [1.0]}}, "superbal: unknown key"),
+    ],
+)
 def test_invalid_config_is_rejected_before_any_job(tmp_path, overrides, named):
     path = workdir(tmp_path, overrides)
     out = snakemake(path, "-c1", check=False)

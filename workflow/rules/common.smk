@@ -4,10 +4,9 @@ from pathlib import Path
 from snakemake.utils import min_version
 
 import rftcore
-from rftcore.archive import archive_name
-from rftcore.config import ConfigError, validate_config
-from rftcore.layout import STUDY_DESIGNS, outputs
-from rftcore.sweeps import git_revision, sweep_spec
+from rftcore import studies
+import rftcore.studies.sweep_cubes  # the sweep rules call it as studies.sweep_cubes
+from rftcore.config import STUDY_DESIGNS, ConfigError, validate_config
 
 min_version("9.0")
 
@@ -22,8 +21,9 @@ config.update(_validated)
 # Snakemake does not see edits to an imported package: the version and git
 # revision go into params so that a code change reruns what it affects.
 ENGINE_VERSION = rftcore.__version__
-GIT_REVISION = git_revision(workflow.basedir)
+GIT_REVISION = studies.revision()
 SWEEP_STUDIES = [s for s in STUDY_DESIGNS if s in config]
+REPORT_FRONT_PAGE = str(Path(workflow.basedir) / "workflow/report/front_page.md")
 
 
 def study_params(study):
@@ -32,14 +32,20 @@ def study_params(study):
     return json.dumps(keys, sort_keys=True)
 
 
+def section_params(section):
+    return json.dumps(config[section], sort_keys=True)
+
+
 def chunk_files(study):
-    spec = sweep_spec(study, config)
-    n = len(spec.chunks(config["chunk_size"]))
+    n = studies.sweep_cubes.chunk_count(study, config)
     return [f"results/{study}/chunks/{i:04d}.nc" for i in range(n)]
 
 
 def study_outputs(study):
-    return [f"results/{study}/{name}" for name in outputs(study, config)]
+    """The files a target writes: stated once, by its study module (rftcore.studies.<study>.products)."""
+    return studies.products(study, config)
 
-ARCHIVE_PATH = f"results/archive/{archive_name(config, ENGINE_VERSION)}"
-REPORT_FRONT_PAGE = str(Path(workflow.basedir) / "workflow/report/front_page.md")
+
+def run_study(study, input, output, threads, log):
+    """The one call of every study rule."""
+    studies.study(study).run(config, list(input), list(output), threads=threads, log=log[0] if log else None)

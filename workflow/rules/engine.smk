@@ -1,8 +1,7 @@
 rule engine_check:
     """Thesis Table 2.4 from the Mars and Earth wheels of Table 2.3, in both averaging modes."""
     output:
-        csv="results/engine/table_2_4.csv",
-        md="results/engine/table_2_4.md",
+        study_outputs("engine_check"),
     params:
         version=ENGINE_VERSION,
         git=GIT_REVISION,
@@ -12,6 +11,4 @@ rule engine_check:
     resources:
         runtime=5,
     run:
-        from rftcore.checks import write_table_2_4
-
-        write_table_2_4(output.csv, output.md, log=log[0])
+        run_study("engine_check", input, output, threads, log)

@@ -1,4 +1,5 @@
-# Chapter 2 studies: one named target rule each (`snakemake -c2 <study>`).
+# Chapter 2 and 3 studies and the animations: one named target rule each (`snakemake -c2 <study>`).
+# Each rule calls its study module, rftcore.studies.<study>.run; the module states its outputs.
 
 
 rule stress_maps:
@@ -6,15 +7,13 @@ rule stress_maps:
     output:
         study_outputs("stress_maps"),
     params:
-        section=lambda w: json.dumps(config["stress_maps"], sort_keys=True),
+        section=lambda w: section_params("stress_maps"),
         version=ENGINE_VERSION,
         git=GIT_REVISION,
     log:
         "results/logs/stress_maps.log",
     run:
-        from rftcore.studies import write_stress_maps
-
-        write_stress_maps(config["stress_maps"], "results/stress_maps", config["medium"], log=log[0])
+        run_study("stress_maps", input, output, threads, log)
 
 
 rule four_spoke:
@@ -24,13 +23,12 @@ rule four_spoke:
     output:
         study_outputs("four_spoke"),
     params:
+        section=lambda w: section_params("four_spoke"),
         version=ENGINE_VERSION,
     log:
         "results/logs/four_spoke/study.log",
     run:
-        from rftcore.studies import write_four_spoke_study
-
-        write_four_spoke_study(input[0], "results/four_spoke", config["four_spoke"], log=log[0])
+        run_study("four_spoke", input, output, threads, log)
 
 
 rule length_study:
@@ -40,13 +38,12 @@ rule length_study:
     output:
         study_outputs("length_study"),
     params:
+        section=lambda w: section_params("length_study"),
         version=ENGINE_VERSION,
     log:
         "results/logs/length_study/study.log",
     run:
-        from rftcore.studies import write_group_study
-
-        write_group_study(input[0], "results/length_study", config["length_study"], "length", log=log[0])
+        run_study("length_study", input, output, threads, log)
 
 
 rule mass_study:
@@ -56,13 +53,12 @@ rule mass_study:
     output:
         study_outputs("mass_study"),
     params:
+        section=lambda w: section_params("mass_study"),
         version=ENGINE_VERSION,
     log:
         "results/logs/mass_study/study.log",
     run:
-        from rftcore.studies import write_group_study
-
-        write_group_study(input[0], "results/mass_study", config["mass_study"], "mass", log=log[0])
+        run_study("mass_study", input, output, threads, log)
 
 
 rule superball:
@@ -76,9 +72,7 @@ rule superball:
     log:
         "results/logs/superball/study.log",
     run:
-        from rftcore.studies import write_superball_study
-
-        write_superball_study(input[0], "results/superball", log=log[0])
+        run_study("superball", input, output, threads, log)
 
 
 rule scaling:
@@ -88,16 +82,14 @@ rule scaling:
     output:
         study_outputs("scaling"),
     params:
-        section=lambda w: json.dumps(config["scaling"], sort_keys=True),
+        section=lambda w: section_params("scaling"),
         version=ENGINE_VERSION,
         git=GIT_REVISION,
     threads: workflow.cores
     log:
         "results/logs/scaling.log",
     run:
-        from rftcore.scaling_study import write_scaling_study
-
-        write_scaling_study("results/scaling", config["scaling"], threads=threads, log=log[0])
+        run_study("scaling", input, output, threads, log)
 
 
 rule triangle_pulled:
@@ -105,16 +97,14 @@ rule triangle_pulled:
     output:
         study_outputs("triangle_pulled"),
     params:
-        section=lambda w: json.dumps(config["triangle_pulled"], sort_keys=True),
+        section=lambda w: section_params("triangle_pulled"),
         medium=config["medium"],
         version=ENGINE_VERSION,
         git=GIT_REVISION,
     log:
         "results/logs/triangle_pulled.log",
     run:
-        from rftcore.variational import write_triangle_pulled_study
-
-        write_triangle_pulled_study("results/triangle_pulled", config["triangle_pulled"], config["medium"], log=log[0])
+        run_study("triangle_pulled", input, output, threads, log)
 
 
 rule triangle_wheel:
@@ -128,9 +118,7 @@ rule triangle_wheel:
     log:
         "results/logs/triangle_wheel/study.log",
     run:
-        from rftcore.studies import write_triangle_wheel_study
-
-        write_triangle_wheel_study(input[0], "results/triangle_wheel", log=log[0])
+        run_study("triangle_wheel", input, output, threads, log)
 
 
 rule experiments:
@@ -140,17 +128,14 @@ rule experiments:
     output:
         study_outputs("experiments"),
     params:
-        section=lambda w: json.dumps(config["experiments"], sort_keys=True),
+        section=lambda w: section_params("experiments"),
         version=ENGINE_VERSION,
         git=GIT_REVISION,
     threads: workflow.cores
     log:
         "results/logs/experiments.log",
     run:
-        from rftcore.experiments import write_experiments_study
-
-        write_experiments_study("results/experiments", config["experiments"], threads=threads, log=log[0])
-
+        run_study("experiments", input, output, threads, log)
 
 
 rule animations:
@@ -158,16 +143,12 @@ rule animations:
     input:
         rules.warm_numba_cache.output,
     output:
-        "results/animations/four_spoke_a1.gif",
-        "results/animations/superball_a3.gif",
+        study_outputs("animations"),
     params:
-        section=lambda w: json.dumps(config["animations"], sort_keys=True),
+        section=lambda w: section_params("animations"),
         version=ENGINE_VERSION,
         git=GIT_REVISION,
     log:
         "results/logs/animations.log",
     run:
-        from rftcore.animate import write_thesis_animations
-
-        a = config["animations"]
-        write_thesis_animations("results/animations", frames=a["frames"], fps=a["fps"], dpi=a["dpi"], log=log[0])
+        run_study("animations", input, output, threads, log)

@@ -1,4 +1,5 @@
-# Sweeps: each study's grid split into chunks, one batched engine call per chunk, merged into a cube.
+# Sweeps: each study's grid split into chunks, one batched engine call per chunk, merged into a cube
+# (rftcore.studies.sweep_cubes serves every sweep study).
 
 
 rule warm_numba_cache:
@@ -11,9 +12,7 @@ rule warm_numba_cache:
     log:
         "results/logs/warm_numba_cache.log",
     run:
-        from rftcore.sweeps import warm_numba_cache
-
-        warm_numba_cache(output[0])
+        studies.sweep_cubes.warm_numba_cache(output[0])
 
 
 rule sweep_chunk:
@@ -36,9 +35,8 @@ rule sweep_chunk:
     resources:
         runtime=30,
     run:
-        from rftcore.sweeps import write_study_chunk
-
-        write_study_chunk(wildcards.study, config, int(wildcards.chunk), output[0], threads=threads, log=log[0])
+        studies.sweep_cubes.write_study_chunk(wildcards.study, config, int(wildcards.chunk), output[0], threads=threads,
+                                         log=log[0])
 
 
 rule sweep_cube:
@@ -56,6 +54,4 @@ rule sweep_cube:
     log:
         "results/logs/{study}/cube.log",
     run:
-        from rftcore.sweeps import sweep_spec, write_cube
-
-        write_cube(sweep_spec(wildcards.study, config), input, output[0], config, GIT_REVISION, log=log[0])
+        studies.sweep_cubes.write_cube(wildcards.study, config, list(input), output[0], log=log[0], git_rev=GIT_REVISION)

@@ -103,7 +103,7 @@ properties:
     type: string
     enum: [generic]
     default: generic
-    description: RFT coefficient set (rftcore.media.MEDIA); generic is Table 1.1.
+    description: RFT coefficient set (rftcore.model.media.MEDIA); generic is Table 1.1.
   gravity:
     type: number
     exclusiveMinimum: 0

@@ -1,0 +1,220 @@
+"""The scorecard: every number the thesis states, ours beside it, with the tolerance it is judged by.
+
+Computed from the tables the studies write (CSV rows), so it draws nothing
+and writes no file; :mod:`rftcore.output.report` renders it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from rftcore import thesis
+from rftcore.config import grid
+
+
+def score_row(quantity, source, thesis_value, ours, tolerance, unit=""):
+    ours = float(ours) if ours not in ("", None) else math.nan
+    diff = ours - thesis_value
+    return {
+        "quantity": quantity,
+        "source": source,
+        "thesis": thesis_value,
+        "ours": ours,
+        "difference": diff,
+        "tolerance": tolerance,
+        "unit": unit,
+        "agrees": "yes" if math.isfinite(diff) and abs(diff) <= tolerance + 1e-12 else "NO",
+    }
+
+
+def scorecard_rows(tables: dict, config: dict) -> list[dict]:
+    """Every thesis number the given study tables reproduce, ours beside it (tables not given are left out).
+
+    ``tables`` maps ``"<study folder>/<file>.csv"`` to that table's rows (dicts of strings, as
+    :func:`rftcore.output.files.read_csv` gives them).
+    """
+    rows = []
+
+    def step(section, key):
+        """Spacing of a config grid: the tolerance of a number read off it."""
+        values = grid(config[section][key])
+        return float(max(abs(b - a) for a, b in zip(values[:-1], values[1:]))) if values.size > 1 else math.nan
+
+    table = tables.get("engine/table_2_4.csv")
+    if table is not None:
+        for r in table:
+            if r["averaging"] != "thesis":
+                continue
+            tv, tp = thesis.TABLE_2_4[r["case"]]
+            rows.append(score_row(f"Table 2.4 {r['case']} v_avg", "engine", tv, r["v_avg_m_per_s"], 0.5e-5, "m/s"))
+            rows.append(score_row(f"Table 2.4 {r['case']} P_avg", "engine", tp, r["power_avg_W"], 0.5e-2, "W"))
+    table = tables.get("scaling/table_2_4.csv")
+    if table is not None:
+        for r in table:
+            if r["settings"].startswith("thesis") and abs(float(r["A"]) - 2.644) < 1e-12:
+                # the thesis' residual of the law, Earth / expected Earth - 1, from printed 5-digit numbers
+                printed = (
+                    1e-2 / float(r["thesis_earth"]) if r["quantity"] == "power_avg" else 1e-5 / float(r["thesis_earth"])
+                )
+                rows.append(
+                    score_row(
+                        f"2.3.5 scaling residual of {r['quantity']} (Earth / expected - 1)",
+                        "scaling",
+                        float(r["thesis_scaling_rel_error"]),
+                        r["scaling_rel_error"],
+                        printed,
+                    )
+                )
+    for study, csv_name, name, ref, overall, key in (
+        ("length_study", "table_2_1.csv", "Table 2.1", thesis.TABLE_2_1, thesis.TABLE_2_1_OVERALL, "length_m"),
+        ("mass_study", "table_2_2.csv", "Table 2.2", thesis.TABLE_2_2, thesis.TABLE_2_2_OVERALL, "mass_kg"),
+    ):
+        table = tables.get(f"{study}/{csv_name}")
+        if table is None:
+            continue
+        grid_step = step(study, "bend_angle_deg")
+        for r in table:
+            if r["averaging"] != "thesis":
+                continue
+            label = r[key]
+            if label == "overall":
+                tv, tp = overall
+            else:
+                match = [t for k, t in ref.items() if abs(k - float(label)) < 1e-9]
+                if not match:
+                    continue
+                tv, tp = match[0]
+            rows.append(
+                score_row(f"{name} {label}: max-velocity angle", study, tv, r["max_velocity_deg"], grid_step, "deg")
+            )
+            rows.append(score_row(f"{name} {label}: max-power angle", study, tp, r["max_power_deg"], grid_step, "deg"))
+    table = tables.get("four_spoke/summary.csv")
+    if table is not None:
+        r = [x for x in table if x["averaging"] == "thesis"][0]
+        grid_step = step("four_spoke", "bend_angle_deg")
+        rows.append(
+            score_row(
+                "2.1.1 tangency optima (theta < 180 deg)",
+                "four_spoke",
+                thesis.FOUR_SPOKE_TANGENCY_DEG,
+                r["tangency_mean_below_180_deg"],
+                grid_step,
+                "deg",
+            )
+        )
+        rows.append(
+            score_row(
+                "2.1.4 maximum-velocity design",
+                "four_spoke",
+                thesis.FOUR_SPOKE_MAX_VELOCITY_DEG,
+                r["max_velocity_deg_in_validity"],
+                grid_step,
+                "deg",
+            )
+        )
+        rows.append(
+            score_row(
+                "2.1.4 maximum-power design",
+                "four_spoke",
+                thesis.FOUR_SPOKE_MAX_POWER_DEG,
+                r["max_power_deg_in_validity"],
+                grid_step,
+                "deg",
+            )
+        )
+    table = tables.get("superball/summary.csv")
+    if table is not None:
+        grid_step = step("superball", "chi")
+        for r in table:
+            if r["averaging"] != "thesis":
+                continue
+            case = r["case"].split(" (")[0]
+            rows.append(
+                score_row(
+                    f"2.2.1 {case}: chi of minimum velocity",
+                    "superball",
+                    float(r["thesis_min_velocity_chi"]),
+                    r["min_velocity_chi"],
+                    grid_step,
+                )
+            )
+            rows.append(
+                score_row(
+                    f"2.2.1 {case}: chi of maximum power",
+                    "superball",
+                    float(r["thesis_max_power_chi"]),
+                    r["max_power_chi"],
+                    grid_step,
+                )
+            )
+    table = tables.get("triangle_pulled/summary.csv")
+    if table is not None:
+        for r in table:
+            if r["solver"] == "euler_lagrange" and r["measure"] == "dz":
+                rows.append(
+                    score_row(
+                        f"2.4.1 optimum curve {r['quantity']} (Euler-Lagrange, dz)",
+                        "triangle_pulled",
+                        float(r["thesis"]),
+                        r["ours"],
+                        0.05,
+                    )
+                )
+            if r["quantity"].startswith("pulled_optimum_fraction (variational") and r["measure"] == "ds":
+                rows.append(
+                    score_row(
+                        "2.4.2 pulled triangle: best vertex depth / H",
+                        "triangle_pulled",
+                        thesis.PULLED_TRIANGLE_OPTIMUM_FRACTION,
+                        r["ours"],
+                        0.05,
+                    )
+                )
+    table = tables.get("triangle_wheel/summary.csv")
+    if table is not None:
+        r = [x for x in table if x["averaging"] == "thesis"][0]
+        grid_step = float(r["depth_grid_step_m"])
+        rows.append(
+            score_row(
+                "2.4.3 triangle wheel: depth of minimum velocity",
+                "triangle_wheel",
+                thesis.TRIANGLE_WHEEL_MIN_VELOCITY_DEPTH,
+                r["min_velocity_depth_m"],
+                grid_step,
+                "m",
+            )
+        )
+        rows.append(
+            score_row(
+                "2.4.3 triangle wheel: depth of maximum power",
+                "triangle_wheel",
+                thesis.TRIANGLE_WHEEL_MAX_POWER_DEPTH,
+                r["max_power_depth_m"],
+                grid_step,
+                "m",
+            )
+        )
+    table = tables.get("experiments/metrics.csv")
+    if table is not None:
+        for r in table:
+            if r.get("model") == "thesis":
+                # the thesis: measured velocities above the RFT line, powers below (sections 3.2.1, 3.3.1)
+                rows.append(
+                    score_row(
+                        f"3.3.1 {r['wheel']}: share of measured v above RFT",
+                        "experiments",
+                        1.0,
+                        r["v_share_measured_above"],
+                        0.5,
+                    )
+                )
+                rows.append(
+                    score_row(
+                        f"3.3.1 {r['wheel']}: share of measured P below RFT",
+                        "experiments",
+                        1.0,
+                        r["p_share_measured_below"],
+                        0.5,
+                    )
+                )
+    return rows

@@ -1,0 +1,211 @@
+"""Sweeps over grids of designs and conditions, as Datasets with one dimension per swept parameter.
+
+A :class:`SweepSpec` is a design with one grid per swept parameter (SI) and
+fixed values for the rest.  Its points are the Cartesian product of the grids
+in C order; a chunk is a contiguous range of point indices, run as one
+batched engine call (:func:`run_chunk`) into a 1-D Dataset over ``point``.
+:func:`merge_chunks` checks the chunks cover every point once and reshapes
+them into a cube.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+import xarray as xr
+
+from rftcore.api.settings import Conditions, SolverSettings
+from rftcore.api.simulation import sweep
+from rftcore.model.geometry import four_spoke, superball, triangle_wheel
+from rftcore.model.media import MEDIA
+from rftcore.model.status import Status, flag_meanings
+from rftcore.model.units import DEG, EARTH_GRAVITY
+
+# name: (config key, factor to SI, units, long_name)
+DIMENSIONS = {
+    "length": ("length", 1.0, "m", "half spoke length L (axle to hinge)"),
+    "radius": ("radius", 1.0, "m", "superball radius R"),
+    "height": ("height", 1.0, "m", "tread height H (axle to tip)"),
+    "mass": ("mass", 1.0, "kg", "wheel mass"),
+    "bend_angle": ("bend_angle_deg", DEG, "rad", "spoke bend angle theta"),
+    "chi": ("chi", 1.0, "1", "superball shape parameter chi (eq. 2.1)"),
+    "vertex_depth_fraction": ("vertex_depth_fraction", 1.0, "1", "tread vertex depth / tread height"),
+    "omega": ("omega", 1.0, "rad s-1", "rotation rate (clockwise)"),
+}
+# Each design's dimensions in cube order (fixed ones become scalar coordinates).
+DESIGN_DIMENSIONS = {
+    "four-spoke": ("length", "mass", "bend_angle", "omega"),
+    "superball": ("radius", "mass", "chi", "omega"),
+    "triangle": ("height", "mass", "vertex_depth_fraction", "omega"),
+}
+# Stored variables: name -> (units, long_name)
+VARIABLES = {
+    "v_avg": ("m s-1", "mean forward axle speed"),
+    "power_avg": ("W", "mean power dissipated (omega x torque)"),
+    "status": ("1", "simulation status"),
+    "n_markers": ("1", "upward v_z crossings found (period markers)"),
+    "sinkage_avg": ("m", "mean depth of the lowest body point below the surface"),
+    "axle_height_avg": ("m", "mean axle height above the surface"),
+    "slip": ("1", "slip 1 - v_avg / (omega R_outer)"),
+    "cost_of_transport": ("1", "cost of transport P / (m g v)"),
+    "v_spread": ("m s-1", "max - min of single-interval mean speeds in the window"),
+    "power_spread": ("W", "max - min of single-interval mean powers in the window"),
+    "v_drift": ("m s-1", "exact mode: last window minus the window before"),
+    "power_drift": ("W", "exact mode: last window minus the window before"),
+    "t_first": ("s", "averaging window start"),
+    "t_last": ("s", "averaging window end"),
+    "n_steps": ("1", "integrator steps"),
+    "n_rhs": ("1", "right-hand-side evaluations"),
+    "t_reached": ("s", "simulated time reached"),
+    "thesis_status": ("1", "status of the thesis window (crossings U..V, eqs. 1.21-1.22)"),
+    "thesis_v_avg": ("m s-1", "mean forward axle speed between crossings U and V (thesis, eq. 1.21)"),
+    "thesis_power_avg": ("W", "mean power between crossings U and V (thesis, eq. 1.22)"),
+}
+_INT_VARIABLES = {"status", "thesis_status", "n_markers", "n_steps", "n_rhs"}
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A design and its grids: ``dims`` maps each swept parameter to its SI values, in cube order."""
+
+    study: str
+    design: str
+    dims: dict
+    fixed: dict  # SI values of the unswept design parameters and conditions
+    solver: SolverSettings
+    medium: str = "generic"
+    gravity: float = EARTH_GRAVITY
+    transient_flag: float = 0.01
+    section: dict = field(default_factory=dict)  # the config section it came from (provenance)
+
+    @property
+    def shape(self) -> tuple:
+        return tuple(len(v) for v in self.dims.values())
+
+    @property
+    def n_points(self) -> int:
+        return int(np.prod(self.shape))
+
+    def chunks(self, chunk_size: int) -> list[tuple[int, int]]:
+        return [(s, min(self.n_points, s + chunk_size)) for s in range(0, self.n_points, chunk_size)]
+
+    def point(self, index: int) -> dict:
+        """Every parameter (swept and fixed) of one flat point index."""
+        values = dict(self.fixed)
+        for (name, axis), i in zip(self.dims.items(), np.unravel_index(index, self.shape)):
+            values[name] = float(axis[i])
+        return values
+
+
+@lru_cache(maxsize=4096)
+def _geometry(design: str, key: tuple):
+    p = dict(key)
+    if design == "four-spoke":
+        return four_spoke(p["bend_angle"], p["length"], segments_per_bar=int(p["segments_per_bar"]))
+    if design == "superball":
+        return superball(p["chi"], p["radius"], n_segments=int(p["n_segments"]))
+    if design == "triangle":
+        return triangle_wheel(
+            p["vertex_depth_fraction"] * p["height"],
+            p["height"],
+            p["width"],
+            segments_per_bar=int(p["segments_per_bar"]),
+        )
+    raise ValueError(f"design = {design!r}: unknown")
+
+
+_GEOMETRY_KEYS = {
+    "four-spoke": ("bend_angle", "length", "segments_per_bar"),
+    "superball": ("chi", "radius", "n_segments"),
+    "triangle": ("vertex_depth_fraction", "height", "width", "segments_per_bar"),
+}
+
+
+def point_inputs(spec: SweepSpec, index: int):
+    """(geometry, conditions) of one point."""
+    p = spec.point(index)
+    geometry = _geometry(spec.design, tuple((k, p[k]) for k in _GEOMETRY_KEYS[spec.design]))
+    conditions = Conditions(
+        omega=p["omega"],
+        mass=p["mass"],
+        width=float(p["tread_width"]),
+        gravity=spec.gravity,
+        drawbar=float(p.get("drawbar", 0.0)),
+        medium=MEDIA[spec.medium],
+    )
+    return geometry, conditions
+
+
+def run_chunk(spec: SweepSpec, start: int, stop: int, threads: int = 1, progress: bool = True) -> xr.Dataset:
+    """Simulate points [start, stop) in one batched call: a Dataset over ``point``."""
+    if not (0 <= start < stop <= spec.n_points):
+        raise ValueError(f"chunk [{start}, {stop}) outside the {spec.n_points} points of {spec.study}")
+    inputs = [point_inputs(spec, i) for i in range(start, stop)]
+    result = sweep([g for g, _ in inputs], [c for _, c in inputs], spec.solver, threads=threads, progress=progress)
+    data = {name: ("point", result[name]) for name in VARIABLES}
+    return xr.Dataset(data, coords={"point": np.arange(start, stop, dtype=np.int64)})
+
+
+def merge_chunks(spec: SweepSpec, parts) -> xr.Dataset:
+    """The cube of a sweep from its chunk Datasets (any order); raises if a point is missing or repeated.
+
+    One dimension per swept parameter (in ``spec.dims`` order), the fixed ones as scalar coordinates, and
+    the thesis-window check ``transient_bias``.  Provenance is added when the cube is written.
+    """
+    flat = xr.concat(parts, dim="point").sortby("point")
+    points = flat["point"].values
+    if points.shape[0] != spec.n_points or not np.array_equal(points, np.arange(spec.n_points)):
+        raise ValueError(
+            f"{spec.study}: chunks hold {points.shape[0]} points, expected 0..{spec.n_points - 1} once each"
+        )
+    dims = list(spec.dims)
+    coords = {}
+    for name, values in spec.dims.items():
+        _, _, units, long_name = DIMENSIONS[name]
+        coords[name] = (name, values, {"units": units, "long_name": long_name})
+        if units == "rad":
+            coords[f"{name}_deg"] = (name, values / DEG, {"units": "degree", "long_name": f"{long_name} (degrees)"})
+    for name, value in spec.fixed.items():
+        if name in DIMENSIONS:
+            _, _, units, long_name = DIMENSIONS[name]
+            coords[name] = ((), value, {"units": units, "long_name": long_name})
+    data = {}
+    for name, (units, long_name) in VARIABLES.items():
+        values = flat[name].values.reshape(spec.shape)
+        attrs = {"units": units, "long_name": long_name}
+        if name in ("status", "thesis_status"):
+            attrs.update(flag_values=np.arange(len(Status), dtype=np.int64), flag_meanings=flag_meanings())
+            del attrs["units"]
+        data[name] = (dims, values.astype(np.int64) if name in _INT_VARIABLES else values, attrs)
+    cube = xr.Dataset(data, coords=coords)
+    cube["transient_bias"] = transient_bias(cube, spec.transient_flag)
+    cube.attrs.update(
+        title=f"RFT sweep: {spec.study} ({spec.design})",
+        study=spec.study,
+        design=spec.design,
+        averaging=spec.solver.averaging,
+        medium=spec.medium,
+        gravity_m_s2=spec.gravity,
+        fixed_parameters_json=json.dumps({k: v for k, v in spec.fixed.items()}, sort_keys=True),
+        solver_json=json.dumps(
+            {k: (list(v) if isinstance(v, tuple) else v) for k, v in spec.solver.__dict__.items()}, sort_keys=True
+        ),
+    )
+    return cube
+
+
+def transient_bias(cube: xr.Dataset, threshold: float) -> xr.DataArray:
+    """1 where the thesis-window average of v or P differs from the settled one by more than ``threshold``."""
+    both = (cube["status"] == 0) & (cube["thesis_status"] == 0)
+    dv = abs(cube["thesis_v_avg"] / cube["v_avg"] - 1)
+    dp = abs(cube["thesis_power_avg"] / cube["power_avg"] - 1)
+    flag = (both & ((dv > threshold) | (dp > threshold))).astype(np.int8)
+    flag.attrs = {
+        "long_name": f"thesis-window average differs from the settled average by > {threshold:g} (v or P)",
+        "flag_values": np.array([0, 1], dtype=np.int8),
+        "flag_meanings": "consistent transient_biased",
+    }
+    return flag

@@ -1,0 +1,168 @@
+"""Packing of validated inputs into the kernels' arrays, and unpacking of their result rows."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from rftcore.api.settings import AVERAGING_MODES, Conditions, SolverSettings
+from rftcore.kernels import layout
+from rftcore.kernels.layout import (
+    N_PARAMS,
+    N_SOLVER,
+    P_DIRECTION_SMOOTHING,
+    P_DRAWBAR,
+    P_GRAVITY,
+    P_MASS,
+    P_OMEGA,
+    P_SMOOTHING,
+    P_SPRING_MASS,
+    P_WIDTH,
+    S_ATOL,
+    S_MAX_STEP,
+    S_MAX_STEPS,
+    S_REFINE,
+    S_RTOL,
+    S_STOP_AFTER,
+    S_T_END,
+    S_Z_FLOOR,
+)
+from rftcore.model.geometry import WheelGeometry
+
+
+def pack(geometries: Sequence[WheelGeometry], conditions: Sequence[Conditions], solver: SolverSettings):
+    """Kernel input arrays for paired geometries and conditions.
+
+    The keys are the keyword arguments of :func:`rftcore.kernels.batch.run_points`.
+    """
+    n = len(conditions)
+    counts = np.array([g.n_segments for g in geometries], dtype=np.int64)
+    seg_offset = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(counts, out=seg_offset[1:])
+    cat = lambda attr: np.ascontiguousarray(np.concatenate([getattr(g, attr) for g in geometries]), dtype=np.float64)
+    vertices = [g.vertices for g in geometries]
+    body_offset = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum([v.shape[0] for v in vertices], out=body_offset[1:])
+    body = np.ascontiguousarray(np.concatenate(vertices), dtype=np.float64)
+    beta = cat("beta")
+    params = np.zeros((n, N_PARAMS))
+    coeffs = np.zeros((n, 24))
+    solver_rows = np.zeros((n, N_SOLVER))
+    y0 = np.zeros((n, 5))
+    v_floor = np.zeros(n)
+    p_floor = np.zeros(n)
+    for i, (g, c) in enumerate(zip(geometries, conditions)):
+        params[
+            i, [P_OMEGA, P_MASS, P_GRAVITY, P_WIDTH, P_DRAWBAR, P_SPRING_MASS, P_SMOOTHING, P_DIRECTION_SMOOTHING]
+        ] = (
+            c.omega,
+            c.mass,
+            c.gravity,
+            c.width,
+            c.drawbar,
+            c.spring_mass,
+            solver.contact_smoothing,
+            solver.direction_smoothing,
+        )
+        coeffs[i] = c.medium.kernel_coefficients(c.gravity)
+        duration = solver.resolved_duration(c.omega)
+        sink = solver.sink_limit if solver.sink_limit is not None else 10.0 * g.outer_radius
+        solver_rows[i, [S_T_END, S_RTOL, S_ATOL, S_MAX_STEP, S_REFINE, S_MAX_STEPS, S_Z_FLOOR, S_STOP_AFTER]] = (
+            duration,
+            solver.rtol,
+            solver.atol,
+            solver.max_step or 0.0,
+            solver.refine,
+            solver.max_steps,
+            -sink,
+            0,
+        )
+        y0[i, 3] = c.initial_axle_height
+        v_floor[i] = 1e-3 * c.omega * g.outer_radius
+        p_floor[i] = 1e-3 * c.omega * c.mass * c.gravity * g.outer_radius
+    ones = np.ones(n, dtype=np.int64)
+    return dict(
+        y0=y0,
+        solver_rows=solver_rows,
+        mode=ones * AVERAGING_MODES[solver.averaging],
+        first=ones * solver.crossings[0],
+        last=ones * solver.crossings[1],
+        periods=ones * solver.periods,
+        steady_rtol=np.full(n, solver.steady_rtol),
+        v_floor=v_floor,
+        p_floor=p_floor,
+        body_offset=body_offset,
+        body_x=np.ascontiguousarray(body[:, 0]),
+        body_z=np.ascontiguousarray(body[:, 1]),
+        seg_offset=seg_offset,
+        seg_x=cat("x"),
+        seg_z=cat("z"),
+        seg_cos2b=np.cos(2.0 * beta),
+        seg_sin2b=np.sin(2.0 * beta),
+        seg_len=cat("length"),
+        seg_nx=cat("normal_x"),
+        seg_nz=cat("normal_z"),
+        solid=np.array([g.solid for g in geometries], dtype=np.bool_),
+        params=params,
+        coeffs=coeffs,
+        marker_capacity=solver.marker_capacity,
+    )
+
+
+SWEEP_FIELDS = (
+    "status",
+    "v_avg",
+    "power_avg",
+    "slip",
+    "cost_of_transport",
+    "axle_height_avg",
+    "sinkage_avg",
+    "v_spread",
+    "power_spread",
+    "v_drift",
+    "power_drift",
+    "n_markers",
+    "t_first",
+    "t_last",
+    "n_steps",
+    "n_rhs",
+    "t_reached",
+    "thesis_status",
+    "thesis_v_avg",
+    "thesis_power_avg",
+)
+COLUMNS = {
+    "status": layout.O_STATUS,
+    "v_avg": layout.O_V_AVG,
+    "power_avg": layout.O_POWER_AVG,
+    "axle_height_avg": layout.O_AXLE_Z,
+    "sinkage_avg": layout.O_SINKAGE,
+    "v_spread": layout.O_V_SPREAD,
+    "power_spread": layout.O_POWER_SPREAD,
+    "v_drift": layout.O_V_DRIFT,
+    "power_drift": layout.O_POWER_DRIFT,
+    "n_markers": layout.O_N_MARKERS,
+    "t_first": layout.O_T_FIRST,
+    "t_last": layout.O_T_LAST,
+    "n_steps": layout.O_N_STEPS,
+    "n_rhs": layout.O_N_RHS,
+    "t_reached": layout.O_T_REACHED,
+    "thesis_status": layout.O_THESIS_STATUS,
+    "thesis_v_avg": layout.O_THESIS_V,
+    "thesis_power_avg": layout.O_THESIS_POWER,
+}
+INTEGER_FIELDS = {"status", "n_markers", "n_steps", "n_rhs", "thesis_status"}
+
+
+def derived(out: np.ndarray, geometries, conditions):
+    """slip and cost of transport from the kernel rows."""
+    omega = np.array([c.omega for c in conditions])
+    radius = np.array([g.outer_radius for g in geometries])
+    load = np.array([(c.mass - c.spring_mass) * c.gravity for c in conditions])
+    v = out[:, layout.O_V_AVG]
+    p = out[:, layout.O_POWER_AVG]
+    slip = 1.0 - v / (omega * radius)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cot = np.where(v > 0, p / (load * v), np.nan)
+    return slip, cot

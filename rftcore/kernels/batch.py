@@ -1,0 +1,230 @@
+"""Batched simulation kernel: many wheels and conditions in one Numba call.
+
+:func:`run_points` integrates points ``start .. stop-1`` and writes one row
+of results per point.  It releases the GIL (``nogil``), so the Python API
+runs disjoint ranges on threads; each point is computed alone, so results do
+not depend on the number of threads.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from rftcore.kernels.integrator import integrate
+from rftcore.kernels.layout import (
+    MODE_THESIS,
+    N_MARKER,
+    O_AXLE_Z,
+    O_N_MARKERS,
+    O_N_RHS,
+    O_N_STEPS,
+    O_POWER_AVG,
+    O_POWER_DRIFT,
+    O_POWER_SPREAD,
+    O_SINKAGE,
+    O_STATUS,
+    O_T_FIRST,
+    O_T_LAST,
+    O_T_REACHED,
+    O_THESIS_POWER,
+    O_THESIS_STATUS,
+    O_THESIS_V,
+    O_V_AVG,
+    O_V_DRIFT,
+    O_V_SPREAD,
+    S_STOP_AFTER,
+    TOO_FEW_CROSSINGS,
+)
+from rftcore.kernels.steady import exact_average, thesis_average
+
+_NAN = math.nan
+_TOO_FEW_ROW = (TOO_FEW_CROSSINGS, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def run_points(
+    start,
+    stop,
+    y0,
+    solver_rows,
+    mode,
+    first,
+    last,
+    periods,
+    steady_rtol,
+    v_floor,
+    p_floor,
+    body_offset,
+    body_x,
+    body_z,
+    seg_offset,
+    seg_x,
+    seg_z,
+    seg_cos2b,
+    seg_sin2b,
+    seg_len,
+    seg_nx,
+    seg_nz,
+    solid,
+    params,
+    coeffs,
+    marker_capacity,
+    out,
+):
+    """Simulate points [start, stop) of a batch of n points and write their result rows into ``out``.
+
+    The arguments other than ``start``, ``stop`` and ``out`` are those of :func:`rftcore.api.packing.pack`.
+    Per-point arrays have n rows; the segments (and body vertices) of all points are concatenated, point i owning
+    ``seg_offset[i] .. seg_offset[i + 1] - 1`` (``body_offset`` likewise), positions in its wheel frame at rest.
+
+    - ``start, stop`` : int, the range of points to run, 0 <= start <= stop <= n.
+    - ``y0`` : float64[n, 5], initial states (v_x m/s, v_z m/s, x m, z m, E J).
+    - ``solver_rows`` : float64[n, N_SOLVER], settings by the ``S_*`` columns of :mod:`rftcore.kernels.layout` (see
+      :func:`rftcore.kernels.integrator.integrate`); S_STOP_AFTER is replaced by ``last`` in thesis mode.
+    - ``mode`` : int64[n], averaging mode, ``MODE_THESIS`` (eqs. 1.21-1.22) or ``MODE_EXACT``.
+    - ``first, last`` : int64[n], 1-based lin markers u < v of the thesis window (A.1: 3 and 6).
+    - ``periods`` : int64[n], exact mode: marker intervals per window.
+    - ``steady_rtol`` : float64[n], exact mode: relative tolerance of the periodicity check.
+    - ``v_floor`` : float64[n], m/s, and ``p_floor`` : float64[n], W: absolute floors of that check.
+    - ``body_offset`` : int64[n + 1], start of each point's body vertices in ``body_x, body_z``.
+    - ``body_x, body_z`` : float64[n_body_total], m, body vertices (for the depth of the lowest point).
+    - ``seg_offset`` : int64[n + 1], start of each point's segments in the ``seg_*`` arrays.
+    - ``seg_x, seg_z`` : float64[n_seg_total], m, segment midpoints.
+    - ``seg_cos2b, seg_sin2b`` : float64[n_seg_total], cos and sin of twice the rest attack angle beta0.
+    - ``seg_len`` : float64[n_seg_total], m, segment lengths.
+    - ``seg_nx, seg_nz`` : float64[n_seg_total], unit outward normals (read only for solid wheels).
+    - ``solid`` : bool[n], apply the solid-wheel contact rule (A.4).
+    - ``params`` : float64[n, N_PARAMS], wheel and conditions by the ``P_*`` columns (omega rad/s, mass kg,
+      gravity m/s^2, width m, drawbar N, spring mass kg, contact smoothing m/s, direction smoothing m/s).
+    - ``coeffs`` : float64[n, 24], N/m^3, fit coefficients times zeta (``Medium.kernel_coefficients``).
+    - ``marker_capacity`` : int, rows of each point's lin and ev marker ring buffers.
+    - ``out`` : float64[n, N_OUT], written for rows start .. stop - 1: the ``O_*`` columns (status, averages
+      in m/s, W and m, window times in s, spreads and drifts, counts, time reached), NaN where not defined.
+    """
+    traj_t = np.empty(0)
+    traj_y = np.empty((0, y0.shape[1]))
+    for i in range(start, stop):
+        a = seg_offset[i]
+        b = seg_offset[i + 1]
+        va = body_offset[i]
+        vb = body_offset[i + 1]
+        lin = np.empty((marker_capacity, N_MARKER))
+        ev = np.empty((marker_capacity, N_MARKER))
+        settings = solver_rows[i].copy()
+        if mode[i] == MODE_THESIS:
+            settings[S_STOP_AFTER] = last[i]
+        code, n_lin, n_ev, _, n_steps, n_rhs, t_reached = integrate(
+            y0[i],
+            settings,
+            body_x[va:vb],
+            body_z[va:vb],
+            seg_x[a:b],
+            seg_z[a:b],
+            seg_cos2b[a:b],
+            seg_sin2b[a:b],
+            seg_len[a:b],
+            seg_nx[a:b],
+            seg_nz[a:b],
+            solid[i],
+            params[i],
+            coeffs[i],
+            lin,
+            ev,
+            traj_t,
+            traj_y,
+        )
+        row = out[i]
+        row[:] = math.nan
+        row[O_N_STEPS] = n_steps
+        row[O_N_RHS] = n_rhs
+        row[O_T_REACHED] = t_reached
+        if mode[i] == MODE_THESIS:
+            row[O_N_MARKERS] = n_lin
+        else:
+            row[O_N_MARKERS] = n_ev
+        if code != 0:
+            row[O_STATUS] = code
+            row[O_THESIS_STATUS] = code
+            continue
+        # thesis window, unless the ring buffer has overwritten its first marker
+        th = thesis_average(lin, n_lin, first[i], last[i]) if n_lin - lin.shape[0] < first[i] else _TOO_FEW_ROW
+        row[O_THESIS_STATUS] = th[0]
+        if th[0] == 0:
+            row[O_THESIS_V] = th[1]
+            row[O_THESIS_POWER] = th[2]
+        if mode[i] == MODE_THESIS:
+            res = th
+        else:
+            res = exact_average(ev, n_ev, periods[i], steady_rtol[i], v_floor[i], p_floor[i])
+        row[O_STATUS] = res[0]
+        # Diagnostics are kept for a failed periodicity check; the averages are not.
+        row[O_V_SPREAD] = res[7]
+        row[O_POWER_SPREAD] = res[8]
+        row[O_V_DRIFT] = res[9]
+        row[O_POWER_DRIFT] = res[10]
+        if res[0] != 0:
+            continue
+        row[O_V_AVG] = res[1]
+        row[O_POWER_AVG] = res[2]
+        row[O_AXLE_Z] = res[3]
+        row[O_SINKAGE] = res[4]
+        row[O_T_FIRST] = res[5]
+        row[O_T_LAST] = res[6]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def run_trajectory(
+    y0,
+    solver_row,
+    body_x,
+    body_z,
+    seg_x,
+    seg_z,
+    seg_cos2b,
+    seg_sin2b,
+    seg_len,
+    seg_nx,
+    seg_nz,
+    solid,
+    params,
+    coeffs,
+    marker_capacity,
+    capacity,
+):
+    """One point with its output points kept (up to ``capacity``).
+
+    ``y0`` float64[5], ``solver_row`` float64[N_SOLVER], ``body_x, body_z`` float64[n_body], the ``seg_*``
+    float64[n_seg], ``solid`` bool, ``params`` float64[N_PARAMS] and ``coeffs`` float64[24] are one point's
+    values, as the arguments of :func:`rftcore.kernels.integrator.integrate` (S_STOP_AFTER is used as given).
+    ``marker_capacity`` : int, rows of the marker ring buffers; ``capacity`` : int, output points kept.
+
+    Returns (code, n_traj, traj_t float64[capacity] s, traj_y float64[capacity, 5], lin float64[marker_capacity,
+    N_MARKER], n_lin, ev float64[marker_capacity, N_MARKER], n_ev): the status code, the output points stored
+    (only the first n_traj rows are set; n_traj == capacity means some were dropped) and the markers found.
+    """
+    traj_t = np.empty(capacity)
+    traj_y = np.empty((capacity, y0.shape[0]))
+    lin = np.empty((marker_capacity, N_MARKER))
+    ev = np.empty((marker_capacity, N_MARKER))
+    code, n_lin, n_ev, n_traj, _, _, _ = integrate(
+        y0,
+        solver_row,
+        body_x,
+        body_z,
+        seg_x,
+        seg_z,
+        seg_cos2b,
+        seg_sin2b,
+        seg_len,
+        seg_nx,
+        seg_nz,
+        solid,
+        params,
+        coeffs,
+        lin,
+        ev,
+        traj_t,
+        traj_y,
+    )
+    return code, n_traj, traj_t, traj_y, lin, n_lin, ev, n_ev

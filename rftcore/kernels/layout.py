@@ -1,0 +1,72 @@
+"""Column layouts of the kernels' vectors, and the status codes they return.
+
+The Python API (:mod:`rftcore.api.packing`) fills these vectors and reads the
+result rows by these names; the kernels index them by the same names.  Status
+codes are the values of :class:`rftcore.model.status.Status` (a test checks
+they agree): kernels may not import the model layer.
+"""
+
+# Layout of the per-point parameter vector passed to the kernels (``params``, float64[N_PARAMS]).
+P_OMEGA = 0  # rad/s, clockwise positive
+P_MASS = 1  # kg, inertial mass
+P_GRAVITY = 2  # m/s^2
+P_WIDTH = 3  # m, out-of-plane width D
+P_DRAWBAR = 4  # N, opposing +x motion (eq. 1.16)
+P_SPRING_MASS = 5  # kg, the rig spring's lift expressed as mass (A.2: Fspring * g)
+P_SMOOTHING = 6  # m/s, ramp width of the solid-wheel contact rule (0 = thesis' step)
+P_DIRECTION_SMOOTHING = 7  # m/s, regularises the force direction at zero velocity (0 = thesis)
+N_PARAMS = 8
+
+# Solver settings vector layout (``solver_row``, float64[N_SOLVER]; ``solver_rows`` in batch.run_points).
+S_T_END = 0  # s, end of the integration (it starts at t = 0)
+S_RTOL = 1  # relative tolerance (ode45's RelTol)
+S_ATOL = 2  # absolute tolerance, in each state component's unit (ode45's AbsTol)
+S_MAX_STEP = 3  # s; <= 0: MATLAB's default 0.1 * |t_end - t0|
+S_REFINE = 4  # output points per step (MATLAB default 4)
+S_MAX_STEPS = 5  # budget of attempted steps
+S_Z_FLOOR = 6  # the axle below this height (m) ends the run as SANK
+S_STOP_AFTER = 7  # stop once this many lin markers are found (0: never)
+N_SOLVER = 8
+
+# Marker columns (rows of the lin / ev ring buffers, float64[n_max, N_MARKER]).
+M_T = 0  # s, time of the upward v_z crossing
+M_X = 1  # m, axle x there
+M_E = 2  # J, energy dissipated up to there
+M_IZ = 3  # m s, integral of the axle height from t = 0
+M_IDEPTH = 4  # m s, integral of the depth of the lowest body point from t = 0
+N_MARKER = 5
+
+# Result row of batch.run_points, one per point (``out``, float64[n, N_OUT]; NaN where not defined).
+O_STATUS = 0  # status code (below)
+O_V_AVG = 1  # m/s, mean forward axle speed over the window
+O_POWER_AVG = 2  # W, mean power dissipated over the window
+O_AXLE_Z = 3  # m, mean axle height over the window
+O_SINKAGE = 4  # m, mean depth of the lowest body point over the window
+O_T_FIRST = 5  # s, window start
+O_T_LAST = 6  # s, window end
+O_V_SPREAD = 7  # m/s, max - min of the single-interval speeds in the window
+O_POWER_SPREAD = 8  # W, the same for the power
+O_V_DRIFT = 9  # m/s, exact mode: last window minus the one before
+O_POWER_DRIFT = 10  # W, the same for the power
+O_N_MARKERS = 11  # markers found (lin in thesis mode, ev in exact mode)
+O_N_STEPS = 12  # steps attempted
+O_N_RHS = 13  # right-hand-side evaluations
+O_T_REACHED = 14  # s, time the integration reached
+# The thesis' crossing-3..6 average, also taken from exact-mode runs (same steps up to the 6th crossing).
+O_THESIS_STATUS = 15  # status code of that window
+O_THESIS_V = 16  # m/s
+O_THESIS_POWER = 17  # W
+N_OUT = 18
+
+# Averaging modes (rftcore.api.packing.AVERAGING_MODES).
+MODE_THESIS = 0
+MODE_EXACT = 1
+
+# Status codes (rftcore.model.status.Status values).
+OK = 0
+NO_STEADY_STATE = 1
+TOO_FEW_CROSSINGS = 2
+SANK = 3
+STEP_UNDERFLOW = 4
+STEP_BUDGET = 5
+NON_FINITE = 6

@@ -1,0 +1,101 @@
+"""Steady-state averages from the period markers (thesis section 1.2.4).
+
+Two modes:
+- ``thesis`` (eqs. 1.21-1.22): the linearly interpolated markers u and v
+  (1-based, A.1 uses 3 and 6); v_avg = dx/dt and P_avg = dE/dt between them.
+- ``exact``: event-located markers; the average over the last K marker
+  intervals, accepted only if it agrees with the K intervals before it
+  (a periodicity check) within ``steady_rtol`` of the value plus a small floor.
+
+Both return the averages together with the mean axle height and the mean
+depth of the lowest body point over the same window.
+
+``markers`` is a ring buffer float64[n_max, N_MARKER] written by
+:func:`rftcore.kernels.integrator.integrate` (marker n, 0-based, in row n % n_max), rows
+(t s, x m, E J, int z dt m s, int depth dt m s) by the ``M_*`` columns of
+:mod:`rftcore.kernels.layout`; ``n_markers`` is the number of markers found (it may exceed n_max, and then
+only the last n_max are still held).
+"""
+
+import math
+
+from numba import njit
+
+from rftcore.kernels.layout import M_E, M_IDEPTH, M_IZ, M_T, M_X, NO_STEADY_STATE, OK, TOO_FEW_CROSSINGS
+
+
+@njit(cache=True, error_model="numpy")
+def _window(markers, i0, i1):
+    """Averages between markers i0 < i1 (0-based counts into the ring buffer ``markers``).
+
+    Returns (v m/s, P W, mean axle height m, mean depth m, t_i0 s, t_i1 s).
+    """
+    cap = markers.shape[0]
+    a = i0 % cap
+    b = i1 % cap
+    dt = markers[b, M_T] - markers[a, M_T]
+    v = (markers[b, M_X] - markers[a, M_X]) / dt
+    p = (markers[b, M_E] - markers[a, M_E]) / dt
+    axle_z = (markers[b, M_IZ] - markers[a, M_IZ]) / dt
+    depth = (markers[b, M_IDEPTH] - markers[a, M_IDEPTH]) / dt
+    return v, p, axle_z, depth, markers[a, M_T], markers[b, M_T]
+
+
+@njit(cache=True, error_model="numpy")
+def thesis_average(markers, n_markers, first, last):
+    """eqs. 1.21-1.22 between 1-based markers ``first`` and ``last``.
+
+    - ``markers`` : float64[n_max, N_MARKER], the lin markers (see the module docstring).
+    - ``n_markers`` : int, markers found.
+    - ``first, last`` : int, 1-based marker numbers u < v of the window (A.1: 3 and 6); the caller makes sure
+      the ring buffer still holds marker ``first``.
+
+    Returns (status, v m/s, p W, axle_z m, depth m, t_first s, t_last s, v_spread m/s, p_spread W, v_drift,
+    p_drift): status ``OK`` or ``TOO_FEW_CROSSINGS`` (then all NaN); spreads are max - min over the single
+    intervals of the window, drifts are NaN.
+    """
+    nan = math.nan
+    if n_markers < last:
+        return TOO_FEW_CROSSINGS, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan
+    v, p, axle_z, depth, t0, t1 = _window(markers, first - 1, last - 1)
+    v_lo, v_hi, p_lo, p_hi = math.inf, -math.inf, math.inf, -math.inf
+    for i in range(first - 1, last - 1):
+        vi, pi, _, _, _, _ = _window(markers, i, i + 1)
+        v_lo, v_hi = min(v_lo, vi), max(v_hi, vi)
+        p_lo, p_hi = min(p_lo, pi), max(p_hi, pi)
+    return OK, v, p, axle_z, depth, t0, t1, v_hi - v_lo, p_hi - p_lo, nan, nan
+
+
+@njit(cache=True, error_model="numpy")
+def exact_average(markers, n_markers, periods, steady_rtol, v_floor, p_floor):
+    """Average over the last ``periods`` marker intervals, checked against the ones before.
+
+    - ``markers`` : float64[n_max, N_MARKER], the ev markers (see the module docstring).
+    - ``n_markers`` : int, markers found; the window needs 2 periods + 1 of them, all still held.
+    - ``periods`` : int, marker intervals per window.
+    - ``steady_rtol`` : float, relative tolerance of the periodicity check.
+    - ``v_floor`` : float, m/s, and ``p_floor`` : float, W, absolute floors added to |v_last| and |P_last|.
+
+    Steady when |v_last - v_prev| <= steady_rtol (|v_last| + v_floor), and the same for P.
+    Returns the same tuple as :func:`thesis_average`, with drifts v_last - v_prev (m/s), P_last - P_prev (W);
+    status ``NO_STEADY_STATE`` when the check fails (the values are still returned).
+    """
+    nan = math.nan
+    cap = markers.shape[0]
+    if n_markers < 2 * periods + 1 or 2 * periods + 1 > cap:
+        return TOO_FEW_CROSSINGS, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan
+    last = n_markers - 1
+    mid = last - periods
+    v, p, axle_z, depth, t0, t1 = _window(markers, mid, last)
+    v_prev, p_prev, _, _, _, _ = _window(markers, mid - periods, mid)
+    v_lo, v_hi, p_lo, p_hi = math.inf, -math.inf, math.inf, -math.inf
+    for i in range(mid, last):
+        vi, pi, _, _, _, _ = _window(markers, i, i + 1)
+        v_lo, v_hi = min(v_lo, vi), max(v_hi, vi)
+        p_lo, p_hi = min(p_lo, pi), max(p_hi, pi)
+    v_drift = v - v_prev
+    p_drift = p - p_prev
+    status = OK
+    if abs(v_drift) > steady_rtol * (abs(v) + v_floor) or abs(p_drift) > steady_rtol * (abs(p) + p_floor):
+        status = NO_STEADY_STATE
+    return status, v, p, axle_z, depth, t0, t1, v_hi - v_lo, p_hi - p_lo, v_drift, p_drift

@@ -1,0 +1,174 @@
+"""Figures of the Chapter 3 study: prediction lines against Tables 3.5-3.6, the scaled comparison, the zeta fit.
+
+Each takes the results of :func:`rftcore.analysis.experiments.experiment_predictions`
+and a stem; PNG and PDF go to ``stem``.png/.pdf.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rftcore.analysis.experiments import FOUR_SPOKE_SCALE, MODELS
+from rftcore.model.units import DEG, LBF_IN_N
+from rftcore.output.figures.style import new_figure, save_figure
+
+_MODEL_STYLE = {"thesis": "-", "rig": "--", "thesis_fitted_zeta": ":", "rig_fitted_zeta": "-."}
+_LOAD_COLOURS = ("#1b9e77", "#d95f02", "#7570b3")
+
+
+def _secondary_lbf(ax):
+    sec = ax.secondary_xaxis("top", functions=(lambda f: f / LBF_IN_N, lambda f: f * LBF_IN_N))
+    sec.set_xlabel("drawbar [lbf]")
+
+
+def line_figure(stem, wheels, lines, names, quantity, measured=None, models=MODELS, title=""):
+    """Prediction lines (one colour per load, one style per model) of ``names``, with the measurements if given.
+
+    ``quantity`` is ``v_avg`` (mm/s) or ``power_avg`` (W); Figs. 3-2, 3-3, 3-5 and 3-6.
+    """
+    fig, axes = new_figure(1, len(names), width=5.2 * len(names), height=4.0)
+    scale, unit, label = (1e3, "mm/s", "velocity") if quantity == "v_avg" else (1.0, "W", "power")
+    for ax, name in zip(axes[0], names):
+        wheel = wheels[name]
+        for m in models:
+            out = lines[(m, name)]
+            for il, load in enumerate(wheel.loads):
+                tag = f"RFT {m}, {load:g} N" if m == models[0] else (f"RFT {m}" if il == 0 else None)
+                ok = np.isfinite(out[quantity][il])  # failed points (runaway, stick) are left out, not drawn as zeros
+                ax.plot(
+                    out["drawbar"][ok],
+                    out[quantity][il][ok] * scale,
+                    _MODEL_STYLE[m],
+                    color=_LOAD_COLOURS[il],
+                    lw=1.2,
+                    label=tag,
+                )
+        if measured is not None and name in measured:
+            data = measured[name]
+            key, spread = ("velocity", "velocity_spread") if quantity == "v_avg" else ("power", "power_spread")
+            dodge = 0.012 * (wheel.drawbar_range[1] - wheel.drawbar_range[0])  # loads side by side, for legibility
+            for il, load in enumerate(wheel.loads):
+                sel = np.isclose(data["load"].values, load)
+                ax.errorbar(
+                    data["drawbar"].values[sel] + (il - 1) * dodge,
+                    data[key].values[sel] * scale,
+                    yerr=data[spread].values[sel] * scale,
+                    fmt="o",
+                    ms=4,
+                    capsize=2,
+                    color=_LOAD_COLOURS[il],
+                    label=f"measured, {load:g} N",
+                )
+        ax.set_xlabel("drawbar [N]")
+        ax.set_ylabel(f"{label} [{unit}]")
+        size = f"{'L' if wheel.design == 'four-spoke' else 'R'} = {wheel.length * 100:.3g} cm"
+        ax.set_title(
+            f"{name.replace('_', ' ')}: {size}, {wheel.omega / DEG:.3g} deg/s ({wheel.source})",
+            pad=24 if wheel.design == "four-spoke" else 6,
+        )
+        ax.grid(alpha=0.3)
+        if wheel.design == "four-spoke":
+            _secondary_lbf(ax)
+        ax.legend(fontsize=6, ncol=2)
+    if title:
+        fig.suptitle(title, y=1.15 if wheels[names[0]].design == "four-spoke" else 1.02)
+    return save_figure(fig, stem)
+
+
+def scaled_figure(stem, wheels, lines, measured, collapse):
+    """The small four-spoke wheel mapped to the large one's scale (eqs. 2.13-2.15) beside the large one."""
+    fig, axes = new_figure(2, 2, width=10.0, height=8.0)
+    large = measured["four_spoke_large"]
+    f = FOUR_SPOKE_SCALE
+    for col, (key, spread, ckey, cspread, scale, unit, label, pkey) in enumerate(
+        (
+            ("velocity", "velocity_spread", "velocity", "velocity_spread", 1e3, "mm/s", "velocity", "v_avg"),
+            ("power", "power_spread", "power", "power_spread", 1.0, "W", "power", "power_avg"),
+        )
+    ):
+        ax = axes[0, col]
+        for il, load in enumerate(wheels["four_spoke_large"].loads):
+            sel = np.isclose(large["load"].values, load)
+            ax.errorbar(
+                large["drawbar"].values[sel],
+                large[key].values[sel] * scale,
+                yerr=large[spread].values[sel] * scale,
+                fmt="o",
+                ms=4,
+                capsize=2,
+                color=_LOAD_COLOURS[il],
+                label=f"large, {load:g} N",
+            )
+            ax.errorbar(
+                collapse["drawbar"][sel],
+                collapse[ckey][sel] * scale,
+                yerr=collapse[cspread][sel] * scale,
+                fmt="s",
+                mfc="none",
+                ms=5,
+                capsize=2,
+                color=_LOAD_COLOURS[il],
+                label=f"small scaled, {load / f.drawbar:.4g} N",
+            )
+            for m in ("thesis", "rig"):
+                sm, lg = lines[(m, "four_spoke_small")], lines[(m, "four_spoke_large")]
+                factor = f.velocity if pkey == "v_avg" else f.power
+                ax.plot(
+                    lg["drawbar"],
+                    lg[pkey][il] * scale,
+                    _MODEL_STYLE[m],
+                    color=_LOAD_COLOURS[il],
+                    lw=1.0,
+                    label="RFT large" + (" (thesis)" if m == "thesis" else " (rig)") if il == 0 else None,
+                )
+                if m == "rig":
+                    ax.plot(
+                        sm["drawbar"] * f.drawbar,
+                        sm[pkey][il] * factor * scale,
+                        linestyle=(0, (1, 1)),
+                        color=_LOAD_COLOURS[il],
+                        lw=1.0,
+                        label="RFT small scaled (rig)" if il == 0 else None,
+                    )
+        ax.set_xlabel("drawbar at the large scale [N]")
+        ax.set_ylabel(f"{label} [{unit}]")
+        ax.set_title(f"{label} at the large scale (A = 1, B = 1.2, C = 1.44)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+        ax = axes[1, col]
+        x, y = collapse[ckey] * scale, large[key].values * scale
+        ax.errorbar(
+            y, x, xerr=large[spread].values * scale, yerr=collapse[cspread] * scale, fmt="o", ms=4, capsize=2, color="k"
+        )
+        lim = [min(x.min(), y.min()) * 0.9, max(x.max(), y.max()) * 1.05]
+        ax.plot(lim, lim, "-", color="0.5", lw=0.8, label="perfect collapse")
+        ax.set_xlim(lim)
+        ax.set_ylim(lim)
+        ax.set_xlabel(f"large wheel, measured {label} [{unit}]")
+        ax.set_ylabel(f"small wheel scaled, measured {label} [{unit}]")
+        rms = collapse["v_rms"] * 1e3 if col == 0 else collapse["p_rms"]
+        ax.set_title(f"collapse: RMS difference {rms:.3g} {unit}")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return save_figure(fig, stem)
+
+
+def fit_figure(stem, fits):
+    """The misfit scan of the zeta fit per mass model."""
+    fig, axes = new_figure(1, 1, width=5.0, height=3.6)
+    ax = axes[0, 0]
+    for name, fit in fits.items():
+        ax.semilogx(
+            fit.scan_multipliers,
+            fit.scan_objectives,
+            "o-" if name == "thesis" else "s--",
+            ms=3,
+            label=f"{name} mass model: k = {fit.multiplier:.3g}",
+        )
+    ax.axvline(1.0, color="0.5", lw=0.8)
+    ax.set_xlabel("zeta multiplier k (1 = thesis sand, zeta_hat = 2.576 / 9.81)")
+    ax.set_ylabel("misfit, small four-spoke wheel")
+    ax.set_title("one-parameter fit of the sand scale factor")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    return save_figure(fig, stem)

@@ -1,0 +1,61 @@
+"""Shared figure helpers: one look for every study, PNG and PDF side by side.
+
+Study modules draw with matplotlib's object API on the Agg backend and hand
+the figure to :func:`save_figure`, which writes ``<stem>.png`` and
+``<stem>.pdf`` atomically (nothing half-written is left behind).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from rftcore.model.units import DEG  # noqa: E402
+from rftcore.output.files import atomic_path  # noqa: E402
+
+RAD_TO_DEG = 1.0 / DEG
+#: Every figure is written in each of these formats.
+FIGURE_FORMATS = ("png", "pdf")
+STYLE = {
+    "figure.dpi": 110,
+    "savefig.dpi": 150,
+    "font.size": 9,
+    "axes.titlesize": 9,
+    "axes.labelsize": 9,
+    "legend.fontsize": 8,
+    "image.cmap": "viridis",
+}
+
+
+def new_figure(nrows=1, ncols=1, width=6.4, height=4.2, **kwargs):
+    """A figure and its axes in the house style."""
+    with plt.rc_context(STYLE):
+        kwargs.setdefault("layout", "constrained")  # colour bars and labels never overlap
+        fig, axes = plt.subplots(nrows, ncols, figsize=(width, height), squeeze=False, **kwargs)
+    return fig, axes
+
+
+def save_figure(fig, stem) -> list[Path]:
+    """Write ``stem``.png and ``stem``.pdf (``stem`` may carry either suffix); close the figure."""
+    stem = Path(stem)
+    if stem.suffix[1:] in FIGURE_FORMATS:
+        stem = stem.with_suffix("")
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    paths = []
+    with plt.rc_context(STYLE):
+        for fmt in FIGURE_FORMATS:
+            path = stem.with_suffix(f".{fmt}")
+            with atomic_path(path) as tmp:
+                fig.savefig(tmp, format=fmt, bbox_inches="tight")
+            paths.append(path)
+    plt.close(fig)
+    return paths
+
+
+def figure_files(*stems) -> list[str]:
+    """The file names :func:`save_figure` writes for these stems (for a study's ``products``)."""
+    return [f"{stem}.{fmt}" for stem in stems for fmt in FIGURE_FORMATS]

@@ -1,0 +1,362 @@
+"""The reproduction report: one self-contained HTML file.
+
+:func:`write_report` embeds every figure (PNG, base64) and table among the
+files it is given, with captions naming the thesis figure or table, after a
+front page on the model and the run and the scorecard
+(:func:`rftcore.analysis.scorecard.scorecard_rows`).
+"""
+
+from __future__ import annotations
+
+import base64
+import datetime as _dt
+import html
+import json
+import re
+from importlib import metadata
+from pathlib import Path
+
+from rftcore import __version__
+from rftcore.analysis.experiments import FOUR_SPOKE_SCALE
+from rftcore.config import grid
+from rftcore.output.files import write_text
+
+
+def _span(spec, unit: str = "") -> str:
+    """A config grid as 'lo-hi unit' (or its one value)."""
+    values = grid(spec)
+    text = f"{values.min():g}" if values.size == 1 else f"{values.min():g}-{values.max():g}"
+    return f"{text} {unit}".rstrip()
+
+
+def sections(config: dict) -> list[tuple]:
+    """Study sections of the report: (folder, title, intro, [(figure stem, caption)], [(table, caption)]).
+
+    Intros state the studies' parameters from ``config``; figures and tables are embedded only where the
+    report's inputs hold them, in this order.
+    """
+    c = config
+    u, v = c["solver"]["crossings"]
+    rings = (
+        f"White rings: the thesis window (crossings {u}-{v}) differs from the settled average by more than "
+        f"{100 * c['solver']['transient_flag']:g}%."
+    )
+    fs, ls, ms, sb, tw = (
+        c.get(k, {}) for k in ("four_spoke", "length_study", "mass_study", "superball", "triangle_wheel")
+    )
+    scale = FOUR_SPOKE_SCALE
+    out = [
+        (
+            "engine",
+            "Engine check: Tables 2.3 and 2.4",
+            "The Mars and Earth four-spoke wheels of Table 2.3.",
+            [],
+            [("table_2_4.md", "Table 2.4: v_avg and P_avg of both wheels and the Earth output expected from Mars.")],
+        ),
+        (
+            "stress_maps",
+            "RFT stress fits (section 1.1.3, 1.2.1)",
+            "Eqs. 1.3-1.4 with Table 1.1's coefficients, zeta = 1.",
+            [
+                ("fig_1_3_stress_maps", "Fig. 1-3: alpha_z and alpha_x over -90 <= beta, gamma <= 90 deg."),
+                ("fig_1_5_stress_maps_extended", "Fig. 1-5: the same fits over the full gamma range, -90 to 270 deg."),
+            ],
+            [],
+        ),
+    ]
+    if fs:
+        out.append(
+            (
+                "four_spoke",
+                "Four-spoke wheel, initial optimisation (section 2.1.1)",
+                f"L = {_span(fs['length'], 'm')}, {_span(fs['mass'], 'kg')}, drawbar {fs['drawbar']:g} N; "
+                f"theta {_span(fs['bend_angle_deg'], 'deg')}, omega {_span(fs['omega'], 'rad/s')}. Black stars: "
+                f"maximum per omega; red: minimum. {rings}",
+                [
+                    ("fig_2_2_velocity_power", "Fig. 2-2: velocity and power contours (thesis averaging window)."),
+                    ("fig_2_2_velocity_power_exact", "Fig. 2-2 with settled (exact) averages."),
+                    (
+                        "fig_2_3_tangency",
+                        "Fig. 2-3: velocity and power contours together; blue dots where their "
+                        "gradients are parallel (tangency optima).",
+                    ),
+                ],
+                [("summary.md", "Optima and statuses."), ("optima_per_omega.md", "Extrema per omega.")],
+            )
+        )
+    if ls:
+        out.append(
+            (
+                "length_study",
+                "Changing length (section 2.1.2)",
+                f"L from {_span(ls['length'], 'm')} at {_span(ls['mass'], 'kg')}.",
+                [
+                    ("fig_2_4_velocity_power_by_length", "Fig. 2-4: velocity and power contours for each length."),
+                    ("fig_2_5_contours_by_length", "Fig. 2-5: the contours of all lengths together."),
+                ],
+                [
+                    (
+                        "table_2_1.md",
+                        "Table 2.1: bend angles of maximum velocity and power within "
+                        f"{_span(ls['validity_deg'], 'deg')}, averaged over omega.",
+                    )
+                ],
+            )
+        )
+    if ms:
+        out.append(
+            (
+                "mass_study",
+                "Changing mass (section 2.1.3)",
+                f"Mass from {_span(ms['mass'], 'kg')} at L = {_span(ms['length'], 'm')}.",
+                [
+                    ("fig_2_6_velocity_power_by_mass", "Fig. 2-6: velocity and power contours for each mass."),
+                    ("fig_2_7_contours_by_mass", "Fig. 2-7: the contours of all masses together."),
+                ],
+                [("table_2_2.md", "Table 2.2: bend angles of maximum velocity and power, averaged over omega.")],
+            )
+        )
+    if sb:
+        out.append(
+            (
+                "superball",
+                "Superballs (section 2.2.1)",
+                f"Eq. 2.1 shapes, chi {_span(sb['chi'])}, R = {_span(sb['radius'], 'm')}, "
+                f"{_span(sb['mass'], 'kg')} (config/README.md).",
+                [
+                    ("fig_2_10_velocity", "Fig. 2-10: velocity contours; red stars: minimum per omega."),
+                    ("fig_2_11_power", "Fig. 2-11: power contours; black stars: maximum per omega."),
+                    ("fig_2_12_velocity_power", "Fig. 2-12: both contours."),
+                ],
+                [("summary.md", "The chi of minimum velocity and maximum power at low and high omega.")],
+            )
+        )
+    out += [
+        (
+            "scaling",
+            "Global scaling relations (section 2.3)",
+            "Eqs. 2.13-2.17 checked by simulation.",
+            [
+                (
+                    "fig_2_14_position_scaling",
+                    "Fig. 2-14: the Earth wheel's positions mapped back onto the Mars wheel's.",
+                ),
+                ("fig_2_15_velocity_scaling", "Fig. 2-15: the same for velocities."),
+                (
+                    "fig_scaling_collapse",
+                    "Beyond the thesis: predicted against simulated v and P for random (A, B, C).",
+                ),
+                ("fig_cylinder_stiff_bed", "Section 2.3.4: a round wheel on ever stiffer beds."),
+            ],
+            [("summary.md", "Scaling summary."), ("collapse.md", "Collapse test.")],
+        ),
+        (
+            "triangle_pulled",
+            "Optimum pulled curve and pulled triangle (sections 2.4.1-2.4.2)",
+            "See docs/variational.md.",
+            [
+                ("fig_2_17_optimum_curve", "Fig. 2-17: the optimum curve, two solvers, two measures."),
+                ("fig_2_19_pulled_force_torque", "Fig. 2-19: F_x and tau of the pulled triangle against vertex depth."),
+                ("fig_2_20_pulled_ratio", "Fig. 2-20: F_x / tau against vertex depth."),
+            ],
+            [("summary.md", "Widths, vertex depths and the best depth beside the thesis'.")],
+        ),
+    ]
+    if tw:
+        out.append(
+            (
+                "triangle_wheel",
+                "Triangle wheel (section 2.4.3)",
+                f"Four triangle treads, H = {_span(tw['height'], 'm')}, width {tw['width']:g} m, "
+                f"{_span(tw['mass'], 'kg')}.",
+                [
+                    ("fig_2_22_velocity", "Fig. 2-22: velocity contours; red stars: minimum per omega."),
+                    ("fig_2_23_power", "Fig. 2-23: power contours; black stars: maximum per omega."),
+                    ("fig_2_24_velocity_power", "Fig. 2-24: both contours."),
+                ],
+                [("summary.md", "Depths of minimum velocity and maximum power.")],
+            )
+        )
+    out += [
+        (
+            "experiments",
+            "Experimental validation (Chapter 3)",
+            "Tables 3.1-3.6 against RFT predictions.",
+            [
+                (
+                    "fig_3_2_cylinder_velocity",
+                    "Fig. 3-2: cylinder velocity predictions (the thesis tabulates no data).",
+                ),
+                ("fig_3_3_cylinder_power", "Fig. 3-3: cylinder power predictions."),
+                ("fig_3_5_four_spoke_velocity", "Fig. 3-5: four-spoke velocity, Tables 3.5-3.6 with RFT lines."),
+                ("fig_3_6_four_spoke_power", "Fig. 3-6: four-spoke power."),
+                (
+                    "fig_scaled_four_spoke",
+                    "The small wheel's results mapped onto the large wheel "
+                    f"(A = {scale.gravity:g}, B = {scale.length:g}, C = {scale.mass:g}).",
+                ),
+                ("fig_zeta_fit", "The one-parameter fit of zeta to the small wheel."),
+            ],
+            [("metrics.md", "Error metrics per wheel and model.")],
+        ),
+        ("animations", "Animations (A.1, A.3)", "The thesis' two animated cases.", [], []),
+    ]
+    return out
+
+
+def markdown_to_html(text: str) -> str:
+    """The Markdown the studies write (headings, paragraphs, lists, pipe tables, code) as HTML."""
+    out, para, table, items, code = [], [], [], [], None
+
+    def inline(s):
+        s = html.escape(s)
+        s = re.sub(r"`([^`]+)`", r"<code>\1</code>", s)
+        return re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
+
+    def flush():
+        if items:
+            out.append("<ul>" + "".join(f"<li>{inline(' '.join(i))}</li>" for i in items) + "</ul>")
+            items.clear()
+        if para:
+            out.append("<p>" + inline(" ".join(para)) + "</p>")
+            para.clear()
+        if table:
+            cells = [
+                [c.strip() for c in row.strip().strip("|").split("|")]
+                for row in table
+                if not re.fullmatch(r"\|?\s*:?-{3,}.*", row.strip())
+            ]
+            head, body = cells[0], cells[1:]
+            rows_html = "".join("<tr>" + "".join(f"<td>{inline(c)}</td>" for c in r) + "</tr>" for r in body)
+            out.append(
+                "<table><thead><tr>"
+                + "".join(f"<th>{inline(c)}</th>" for c in head)
+                + f"</tr></thead><tbody>{rows_html}</tbody></table>"
+            )
+            table.clear()
+
+    for line in text.splitlines():
+        if code is not None:
+            if line.startswith("```"):
+                out.append("<pre>" + html.escape("\n".join(code)) + "</pre>")
+                code = None
+            else:
+                code.append(line)
+            continue
+        if line.startswith("```"):
+            flush()
+            code = []
+        elif line.startswith("|"):
+            if para:
+                flush()
+            table.append(line)
+        elif m := re.match(r"(#{1,4})\s+(.*)", line):
+            flush()
+            level = min(len(m.group(1)) + 1, 5)
+            out.append(f"<h{level}>{inline(m.group(2))}</h{level}>")
+        elif re.match(r"\s*[-*]\s+", line):
+            if para or table:
+                flush()
+            items.append([re.sub(r"^\s*[-*]\s+", "", line)])
+        elif items and line.startswith(" ") and line.strip():
+            items[-1].append(line.strip())  # continuation of a list item
+        elif not line.strip():
+            flush()
+        else:
+            if table:
+                flush()
+            para.append(line.strip())
+    flush()
+    return "\n".join(out)
+
+
+_STYLE = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+img{max-width:100%;border:1px solid #ddd}figure{margin:1.5em 0}figcaption{font-size:.9em;color:#444}
+table{border-collapse:collapse;font-size:.8em;margin:1em 0;display:block;overflow-x:auto}
+td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}th{background:#f3f3f3}
+tr.bad td{background:#fdd}pre{background:#f6f6f6;padding:.5em;overflow-x:auto;font-size:.8em}
+nav a{margin-right:1em}h2{border-bottom:1px solid #ccc;margin-top:2em}"""
+
+
+def _png(path: Path) -> str:
+    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode("ascii")
+
+
+def _run_span(paths) -> str:
+    times = [Path(p).stat().st_mtime for p in paths]
+    if not times:
+        return "no results"
+    start, end = min(times), max(times)
+    fmt = lambda t: _dt.datetime.fromtimestamp(t, _dt.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC")  # noqa: E731
+    return f"results written between {fmt(start)} and {fmt(end)} ({(end - start) / 60:.1f} min)"
+
+
+def files_by_study(paths) -> dict:
+    """``{(study folder, file name): path}`` of study products (``<root>/<folder>/<name>``)."""
+    return {(Path(p).parent.name, Path(p).name): Path(p) for p in paths}
+
+
+def write_report(inputs, config: dict, out_html, front_page_md, scorecard: list[dict], git_revision: str = "unknown"):
+    """One self-contained HTML file: front page, scorecard, then the figures and tables among ``inputs``."""
+    files = files_by_study(inputs)
+    folders = {folder for folder, _ in files}
+    present = [s for s in sections(config) if s[0] in folders]
+    parts = [
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>rftcore reproduction of Slonaker 2015</title>"
+        f"<style>{_STYLE}</style></head><body>"
+    ]
+    parts.append(
+        "<nav><a href='#run'>run</a><a href='#scorecard'>scorecard</a>"
+        + "".join(f"<a href='#{s[0]}'>{html.escape(s[0])}</a>" for s in present)
+        + "</nav>"
+    )
+    parts.append(markdown_to_html(Path(front_page_md).read_text()))
+    versions = {
+        name: metadata.version(name)
+        for name in ("numpy", "numba", "scipy", "xarray", "netCDF4", "matplotlib", "snakemake")
+    }
+    parts.append(
+        "<h2 id='run'>This run</h2><ul>"
+        f"<li>rftcore {html.escape(__version__)}, git revision <code>{html.escape(git_revision)}</code></li>"
+        f"<li>{html.escape(_run_span(files.values()))}</li>"
+        f"<li>packages: {html.escape(', '.join(f'{k} {v}' for k, v in versions.items()))}</li></ul>"
+        f"<details><summary>resolved configuration</summary><pre>{html.escape(json.dumps(config, indent=1))}</pre>"
+        "</details>"
+    )
+    rows = scorecard
+    bad = sum(r["agrees"] == "NO" for r in rows)
+    parts.append(
+        f"<h2 id='scorecard'>Scorecard</h2><p>{len(rows)} numbers stated by the thesis, {len(rows) - bad} "
+        f"within tolerance (the grid spacing, or the printed precision), {bad} marked.</p><table><thead><tr>"
+        + "".join(f"<th>{k}</th>" for k in rows[0])
+        + "</tr></thead><tbody>"
+        if rows
+        else "<p>no studies</p>"
+    )
+    for r in rows:
+        cells = "".join(
+            f"<td>{html.escape(format(v, '.5g') if isinstance(v, float) else str(v))}</td>" for v in r.values()
+        )
+        parts.append(f"<tr{' class=bad' if r['agrees'] == 'NO' else ''}>{cells}</tr>")
+    parts.append("</tbody></table>")
+    for folder, title, intro, figures, tables in present:
+        parts.append(f"<h2 id='{folder}'>{html.escape(title)}</h2><p>{html.escape(intro)}</p>")
+        for stem, caption in figures:
+            png = files.get((folder, f"{stem}.png"))
+            if png is not None:
+                parts.append(
+                    f"<figure><img src='{_png(png)}' alt='{html.escape(stem)}'>"
+                    f"<figcaption>{html.escape(caption)} <code>results/{folder}/{stem}.png</code></figcaption></figure>"
+                )
+        for (gif_folder, name), gif in sorted(files.items()):
+            if gif_folder == folder and name.endswith(".gif"):
+                parts.append(
+                    f"<figure><img src='data:image/gif;base64,{base64.b64encode(gif.read_bytes()).decode()}'>"
+                    f"<figcaption>{html.escape(name)}</figcaption></figure>"
+                )
+        for name, caption in tables:
+            path = files.get((folder, name))
+            if path is not None:
+                parts.append(f"<h4>{html.escape(caption)}</h4>" + markdown_to_html(path.read_text()))
+    parts.append("</body></html>")
+    write_text(out_html, "\n".join(parts))

@@ -1,0 +1,58 @@
+"""Workflow targets: one module per target, each with the same three names.
+
+- ``FOLDER``: the folder under the results root that holds the target's products.
+- ``products(config) -> list[str]``: the file names it writes, relative to that
+  folder, under a validated config.  This is the one statement of them: the
+  workflow's rule outputs are built from it.
+- ``run(config, inputs, outputs, threads=1, log=None)``: compute and write.
+  ``config`` is the validated config (:func:`rftcore.config.validate_config`),
+  ``inputs`` and ``outputs`` the paths the rule declares (outputs in the order
+  of ``products``), ``threads`` the cores it may use, ``log`` a path or None.
+
+A study composes the layers below it (api, analysis, output) and never
+imports another study.  Two modules here are not targets:
+:mod:`rftcore.studies.sweep_cubes` runs and merges the chunks of every sweep
+cube, and :mod:`rftcore.studies._group_study` is what the length and mass
+studies share.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from rftcore.output.netcdf import git_revision
+
+#: Every target with a study module, in the order of the report.
+STUDIES = (
+    "engine_check",
+    "stress_maps",
+    "four_spoke",
+    "length_study",
+    "mass_study",
+    "superball",
+    "scaling",
+    "triangle_pulled",
+    "triangle_wheel",
+    "experiments",
+    "animations",
+    "report",
+    "archive",
+)
+
+
+def study(name: str):
+    """The module of one target (imported on first use)."""
+    if name not in STUDIES:
+        raise ValueError(f"study = {name!r}: must be one of {', '.join(STUDIES)}")
+    return importlib.import_module(f"rftcore.studies.{name}")
+
+
+def products(name: str, config: dict, root: str = "results") -> list[str]:
+    """The paths a target writes under ``root`` for this config."""
+    module = study(name)
+    return [f"{root}/{module.FOLDER}/{p}" for p in module.products(config)]
+
+
+def revision() -> str:
+    """The git revision of this checkout (``-dirty`` when modified), as stamped into every cube."""
+    return git_revision()
