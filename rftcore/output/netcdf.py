@@ -21,7 +21,7 @@ from rftcore.output.files import atomic_path
 
 INSTITUTION = "rftcore (open reproduction of Slonaker 2015, MIT)"
 REFERENCES = (
-    "C. Slonaker, Wheel Design Optimization for Locomotion in Granular Beds using RFT, MIT BSc thesis 2015; "
+    "C. Slonaker, Wheel Design Optimization for Locomotion in Granular Beds using RFT, MIT 2015; "
     "Li, Zhang & Goldman, Science 339 (2013) 1408"
 )
 
