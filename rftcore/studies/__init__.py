@@ -19,6 +19,7 @@ studies share.
 from __future__ import annotations
 
 import importlib
+from pathlib import Path
 
 from rftcore.output.netcdf import git_revision
 
@@ -56,3 +57,11 @@ def products(name: str, config: dict, root: str = "results") -> list[str]:
 def revision() -> str:
     """The git revision of this checkout (``-dirty`` when modified), as stamped into every cube."""
     return git_revision()
+
+
+def output_paths(names: list[str], outputs) -> dict:
+    """``{product name: Path}`` from a study's ``products(config)`` and the rule's outputs (in that order)."""
+    outputs = [Path(p) for p in outputs]
+    if [p.name for p in outputs] != [Path(n).name for n in names]:
+        raise ValueError(f"outputs {[str(p) for p in outputs]} do not match the products {names}")
+    return dict(zip(names, outputs))

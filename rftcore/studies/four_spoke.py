@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -22,6 +21,7 @@ from rftcore.model.units import DEG
 from rftcore.output.figures.contours import overlay_figure, velocity_power_figure
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import write_log, write_table
+from rftcore.studies import output_paths
 
 FOLDER = "four_spoke"
 FIGURES = ("fig_2_2_velocity_power", "fig_2_2_velocity_power_exact", "fig_2_3_tangency")
@@ -62,7 +62,8 @@ def summary_rows(cube: xr.Dataset, section: dict) -> list[dict]:
 def run(config: dict, inputs, outputs, threads: int = 1, log=None):
     """Figs. 2-2 and 2-3 from the four-spoke cube, the extrema per omega and the tangency summary."""
     section = config["four_spoke"]
-    outdir = Path(outputs[0]).parent
+    path = output_paths(products(config), outputs)
+    outdir = path["summary.md"].parent
     cube = xr.load_dataset(inputs[0])
     title = f"Fig. 2-2: four-spoke, L = {float(cube['length']):g} m, m = {float(cube['mass']):g} kg"
     for mode, stem in zip(MODE_VARIABLES, FIGURES[:2]):
@@ -75,8 +76,7 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
         threshold=section["tangency_threshold"],
         title="Fig. 2-3: velocity (black) and power contours; blue: tangency (gradients parallel)",
     )
-    write_table(
-        per_omega_rows(cube, "bend_angle"), outdir / "optima_per_omega.csv", outdir / "optima_per_omega.md", fmt=".4g"
-    )
-    write_table(summary_rows(cube, section), outdir / "summary.csv", outdir / "summary.md", fmt=".4g")
-    write_log(log, (outdir / "summary.md").read_text())
+    rows = per_omega_rows(cube, "bend_angle")
+    write_table(rows, path["optima_per_omega.csv"], path["optima_per_omega.md"], fmt=".4g")
+    write_table(summary_rows(cube, section), path["summary.csv"], path["summary.md"], fmt=".4g")
+    write_log(log, path["summary.md"].read_text())

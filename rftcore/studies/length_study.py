@@ -23,6 +23,7 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
         outputs,
         log,
         study=FOLDER,
+        products=products(config),
         group="length",
         figures=FIGURES,
         table=TABLE,

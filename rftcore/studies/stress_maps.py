@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from rftcore.analysis.stress_maps import stress_maps_dataset
 from rftcore.config import grid
 from rftcore.model.media import MEDIA
@@ -12,6 +10,7 @@ from rftcore.output.figures.contours import stress_map_figure
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import write_log
 from rftcore.output.netcdf import provenance, write_netcdf
+from rftcore.studies import output_paths
 
 FOLDER = "stress_maps"
 # gamma grid key -> (dimension, figure stem, title)
@@ -32,7 +31,8 @@ def products(config: dict) -> list[str]:
 def run(config: dict, inputs, outputs, threads: int = 1, log=None):
     """Figs. 1-3 and 1-5: the generic stress fits (zeta = 1, N/cm^3) over beta and gamma, and their data."""
     section, medium = config["stress_maps"], config["medium"]
-    outdir = Path(outputs[0]).parent
+    path = output_paths(products(config), outputs)
+    outdir = path["stress_maps.nc"].parent
     beta = grid(section["beta_deg"]) * DEG
     ds = stress_maps_dataset(MEDIA[medium], beta, {dim: grid(section[key]) * DEG for key, (dim, _, _) in MAPS.items()})
     for dim, stem, title in MAPS.values():
@@ -41,7 +41,7 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
             beta, ds[dim].values, ds[f"alpha_z{suffix}"].values, ds[f"alpha_x{suffix}"].values, outdir / stem, title
         )
     ds.attrs.update(title="RFT stress per unit depth, eqs. 1.3-1.4, Table 1.1", medium=medium)
-    write_netcdf(ds, outdir / "stress_maps.nc", provenance(section))
+    write_netcdf(ds, path["stress_maps.nc"], provenance(section))
     write_log(
         log, f"stress maps: {beta.size} beta values, gamma grids {ds.sizes['gamma']} and {ds.sizes['gamma_extended']}\n"
     )

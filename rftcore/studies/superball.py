@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import xarray as xr
 
 from rftcore import thesis
@@ -11,6 +9,7 @@ from rftcore.analysis.optima import MODE_VARIABLES, per_omega_rows, status_colum
 from rftcore.output.figures.contours import contour_study_figures
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import write_log, write_table
+from rftcore.studies import output_paths
 
 FOLDER = "superball"
 FIGURES = ("fig_2_10_velocity", "fig_2_11_power", "fig_2_12_velocity_power")
@@ -46,11 +45,12 @@ def summary_rows(cube: xr.Dataset, rows: list[dict]) -> list[dict]:
 
 def run(config: dict, inputs, outputs, threads: int = 1, log=None):
     """Figs. 2-10 to 2-12 from the chi x omega cube, the extrema per omega and the summary."""
-    outdir = Path(outputs[0]).parent
+    path = output_paths(products(config), outputs)
+    outdir = path["summary.md"].parent
     cube = xr.load_dataset(inputs[0])
     title = f"superball, R = {float(cube['radius']):g} m, m = {float(cube['mass']):g} kg (thesis average)"
     contour_study_figures(cube, outdir, "chi", FIGURES, title)
     rows = per_omega_rows(cube, "chi")
-    write_table(rows, outdir / "optima_per_omega.csv", outdir / "optima_per_omega.md", fmt=".4g")
-    write_table(summary_rows(cube, rows), outdir / "summary.csv", outdir / "summary.md", fmt=".3g")
-    write_log(log, (outdir / "summary.md").read_text())
+    write_table(rows, path["optima_per_omega.csv"], path["optima_per_omega.md"], fmt=".4g")
+    write_table(summary_rows(cube, rows), path["summary.csv"], path["summary.md"], fmt=".3g")
+    write_log(log, path["summary.md"].read_text())

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -13,6 +12,7 @@ from rftcore.analysis.optima import MODE_VARIABLES, fixed_parameter, per_omega_r
 from rftcore.output.figures.contours import contour_study_figures
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import write_log, write_table
+from rftcore.studies import output_paths
 
 FOLDER = "triangle_wheel"
 FIGURES = ("fig_2_22_velocity", "fig_2_23_power", "fig_2_24_velocity_power")
@@ -48,7 +48,8 @@ def summary_rows(cube: xr.Dataset, rows: list[dict]) -> list[dict]:
 
 def run(config: dict, inputs, outputs, threads: int = 1, log=None):
     """Figs. 2-22 to 2-24 from the depth x omega cube, the extrema per omega and the summary."""
-    outdir = Path(outputs[0]).parent
+    path = output_paths(products(config), outputs)
+    outdir = path["summary.md"].parent
     cube = xr.load_dataset(inputs[0])
     title = (
         f"triangle wheel, H = {float(cube['height']):g} m, width {fixed_parameter(cube, 'width')} m, "
@@ -56,6 +57,6 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
     )
     contour_study_figures(cube, outdir, X, FIGURES, title)
     rows = per_omega_rows(cube, X)
-    write_table(rows, outdir / "optima_per_omega.csv", outdir / "optima_per_omega.md", fmt=".4g")
-    write_table(summary_rows(cube, rows), outdir / "summary.csv", outdir / "summary.md", fmt=".4g")
-    write_log(log, (outdir / "summary.md").read_text())
+    write_table(rows, path["optima_per_omega.csv"], path["optima_per_omega.md"], fmt=".4g")
+    write_table(summary_rows(cube, rows), path["summary.csv"], path["summary.md"], fmt=".4g")
+    write_log(log, path["summary.md"].read_text())
