@@ -7,14 +7,52 @@ and writes no file; :mod:`rftcore.output.report` renders it.
 from __future__ import annotations
 
 import math
+from fnmatch import fnmatchcase
 
 from rftcore import thesis
 from rftcore.config import grid
+
+_OBSERVATION = "the thesis' pattern (v above, P below RFT) does not appear with the thesis' sand: our lines are "
+_SUPERBALL = "the thesis leaves out R, mass and width (ours: config/README.md) and calls these optima unexplained"
+#: Why a row is marked, from docs/studies.md, docs/variational.md and docs/experiments.md, keyed by the row's
+#: quantity (``fnmatch`` patterns, the first match counts; the numbers are those of the default run).
+NOTES = {
+    "Table 2.[12] *: max-power angle": "power angles 10-12 deg above the thesis'; not a flat ridge (at 0.35 m, P at "
+    "220 deg is 7-11% below the maximum); the thesis' angles are not monotonic in L or m, ours are; not explained "
+    "(docs/studies.md)",
+    "2.1.1 tangency optima*": "the thesis says 'around 86 deg' without a threshold; our dots lie at 95-125 deg: the "
+    "same finding (optima at acute-to-right bends), not the same number (docs/studies.md)",
+    "2.2.1 *: chi of maximum power": f"our maximum power is at the smallest chi (0.3) at every omega; {_SUPERBALL} "
+    "(docs/studies.md)",
+    "2.2.1 *": f"{_SUPERBALL}; 1 of its 4 superball statements holds (docs/studies.md)",
+    "2.4.1 optimum curve vertex_depth_fraction*": "max F_x / tau puts the vertex at 0.530 H; 0.40 H needs an F_x "
+    "target the thesis does not state; no measure reproduces both numbers (docs/variational.md)",
+    "2.4.1 optimum curve width_fraction*": "0.177 H at max F_x / tau, 0.134 H at an F_x target putting the vertex at "
+    "0.40 H; no measure reproduces both numbers (docs/variational.md)",
+    "2.4.2 *": "a deep vertex makes the lower arm short and flat (low drag); no reading tried gives 0.3 at a width "
+    "near 0.15 H (docs/variational.md)",
+    "2.4.3 *": "not discussed in the docs; the thesis gives no tread coordinates: the tread shape and width are our "
+    "reading (docs/model.md, config/README.md)",
+    "3.3.1 *: share of measured v above RFT": _OBSERVATION + "flatter in drawbar than the data; measured v is above "
+    "them only at the strongest push (docs/experiments.md)",
+    "3.3.1 *: share of measured P below RFT": _OBSERVATION + "flatter in drawbar than the data; measured P is above "
+    "them at all 30 points (docs/experiments.md)",
+}
+#: The note of a marked row that no entry of NOTES covers.
+UNEXPLAINED = "outside tolerance; not discussed in docs/studies.md, docs/variational.md or docs/experiments.md"
+
+
+def note(quantity: str, agrees: str) -> str:
+    """The one-line reason a row is marked (NOTES), empty for a row that agrees."""
+    if agrees != "NO":
+        return ""
+    return next((text for pattern, text in NOTES.items() if fnmatchcase(quantity, pattern)), UNEXPLAINED)
 
 
 def score_row(quantity, source, thesis_value, ours, tolerance, unit=""):
     ours = float(ours) if ours not in ("", None) else math.nan
     diff = ours - thesis_value
+    agrees = "yes" if math.isfinite(diff) and abs(diff) <= tolerance + 1e-12 else "NO"
     return {
         "quantity": quantity,
         "source": source,
@@ -23,7 +61,8 @@ def score_row(quantity, source, thesis_value, ours, tolerance, unit=""):
         "difference": diff,
         "tolerance": tolerance,
         "unit": unit,
-        "agrees": "yes" if math.isfinite(diff) and abs(diff) <= tolerance + 1e-12 else "NO",
+        "agrees": agrees,
+        "note": note(quantity, agrees),
     }
 
 

@@ -38,7 +38,7 @@ def sections(config: dict) -> list[tuple]:
     c = config
     u, v = c["solver"]["crossings"]
     rings = (
-        f"White rings: the thesis window (crossings {u}-{v}) differs from the settled average by more than "
+        f"Small white dots: the thesis window (crossings {u}-{v}) differs from the settled average by more than "
         f"{100 * c['solver']['transient_flag']:g}%."
     )
     fs, ls, ms, sb, tw = (
@@ -92,7 +92,7 @@ def sections(config: dict) -> list[tuple]:
                 f"L from {_span(ls['length'], 'm')} at {_span(ls['mass'], 'kg')}.",
                 [
                     ("fig_2_4_velocity_power_by_length", "Fig. 2-4: velocity and power contours for each length."),
-                    ("fig_2_5_contours_by_length", "Fig. 2-5: the contours of all lengths together."),
+                    ("fig_2_5_contours_by_length", "Fig. 2-5: the contour lines of every length, one panel each."),
                 ],
                 [
                     (
@@ -111,7 +111,7 @@ def sections(config: dict) -> list[tuple]:
                 f"Mass from {_span(ms['mass'], 'kg')} at L = {_span(ms['length'], 'm')}.",
                 [
                     ("fig_2_6_velocity_power_by_mass", "Fig. 2-6: velocity and power contours for each mass."),
-                    ("fig_2_7_contours_by_mass", "Fig. 2-7: the contours of all masses together."),
+                    ("fig_2_7_contours_by_mass", "Fig. 2-7: the contour lines of every mass, one panel each."),
                 ],
                 [("table_2_2.md", "Table 2.2: bend angles of maximum velocity and power, averaged over omega.")],
             )
@@ -122,7 +122,7 @@ def sections(config: dict) -> list[tuple]:
                 "superball",
                 "Superballs (section 2.2.1)",
                 f"Eq. 2.1 shapes, chi {_span(sb['chi'])}, R = {_span(sb['radius'], 'm')}, "
-                f"{_span(sb['mass'], 'kg')} (config/README.md).",
+                f"{_span(sb['mass'], 'kg')} (`config/README.md`).",
                 [
                     ("fig_2_10_velocity", "Fig. 2-10: velocity contours; red stars: minimum per omega."),
                     ("fig_2_11_power", "Fig. 2-11: power contours; black stars: maximum per omega."),
@@ -153,7 +153,7 @@ def sections(config: dict) -> list[tuple]:
         (
             "triangle_pulled",
             "Optimum pulled curve and pulled triangle (sections 2.4.1-2.4.2)",
-            "See docs/variational.md.",
+            "See `docs/variational.md`.",
             [
                 ("fig_2_17_optimum_curve", "Fig. 2-17: the optimum curve, two solvers, two measures."),
                 ("fig_2_19_pulled_force_torque", "Fig. 2-19: F_x and tau of the pulled triangle against vertex depth."),
@@ -204,14 +204,21 @@ def sections(config: dict) -> list[tuple]:
     return out
 
 
-def markdown_to_html(text: str) -> str:
-    """The Markdown the studies write (headings, paragraphs, lists, pipe tables, code) as HTML."""
+def markdown_to_html(text: str, shift: int = 1) -> str:
+    """The Markdown the studies write (headings, paragraphs, lists, pipe tables, code) as HTML.
+
+    A heading of n ``#`` becomes ``<h{n + shift}>`` (at most h5); a table is wrapped in a box that scrolls
+    sideways (``div.wide``, its first column sticky) when it is wider than the page.
+    """
     out, para, table, items, code = [], [], [], [], None
 
     def inline(s):
         s = html.escape(s)
         s = re.sub(r"`([^`]+)`", r"<code>\1</code>", s)
         return re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
+
+    def header(s):
+        return _breakable(inline(s))
 
     def flush():
         if items:
@@ -229,9 +236,9 @@ def markdown_to_html(text: str) -> str:
             head, body = cells[0], cells[1:]
             rows_html = "".join("<tr>" + "".join(f"<td>{inline(c)}</td>" for c in r) + "</tr>" for r in body)
             out.append(
-                "<table><thead><tr>"
-                + "".join(f"<th>{inline(c)}</th>" for c in head)
-                + f"</tr></thead><tbody>{rows_html}</tbody></table>"
+                "<div class='wide'><table><thead><tr>"
+                + "".join(f"<th>{header(c)}</th>" for c in head)
+                + f"</tr></thead><tbody>{rows_html}</tbody></table></div>"
             )
             table.clear()
 
@@ -252,7 +259,7 @@ def markdown_to_html(text: str) -> str:
             table.append(line)
         elif m := re.match(r"(#{1,4})\s+(.*)", line):
             flush()
-            level = min(len(m.group(1)) + 1, 5)
+            level = min(len(m.group(1)) + shift, 5)
             out.append(f"<h{level}>{inline(m.group(2))}</h{level}>")
         elif re.match(r"\s*[-*]\s+", line):
             if para or table:
@@ -272,10 +279,29 @@ def markdown_to_html(text: str) -> str:
 
 _STYLE = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 img{max-width:100%;border:1px solid #ddd}figure{margin:1.5em 0}figcaption{font-size:.9em;color:#444}
-table{border-collapse:collapse;font-size:.8em;margin:1em 0;display:block;overflow-x:auto}
-td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}th{background:#f3f3f3}
-tr.bad td{background:#fdd}pre{background:#f6f6f6;padding:.5em;overflow-x:auto;font-size:.8em}
+div.wide{max-width:100%;overflow-x:auto;margin:1em 0;border:1px solid #e4e4e4}
+table{border-collapse:separate;border-spacing:0;font-size:.8em;margin:0}
+td,th{border:1px solid #ccc;padding:2px 6px;text-align:right;white-space:nowrap;background:#fff}
+th{background:#f3f3f3;white-space:normal;vertical-align:bottom;min-width:4em}
+td:first-child,th:first-child{position:sticky;left:0;z-index:1;text-align:left;box-shadow:1px 0 0 #bbb}
+td.note{white-space:normal;text-align:left;min-width:22em}tr.bad td{background:#fdd}
+pre{background:#f6f6f6;padding:.5em;overflow-x:auto;font-size:.8em}
 nav a{margin-right:1em}h2{border-bottom:1px solid #ccc;margin-top:2em}"""
+
+
+def _breakable(text: str) -> str:
+    """Column names may wrap after their underscores (``max_velocity_deg``), so wide tables stay narrow."""
+    return text.replace("_", "_<wbr>")
+
+
+def table_html(text: str, caption: str) -> str:
+    """A study's Markdown table under its caption (h3): the file's own leading ``#`` title is dropped (it
+    repeats the caption), its other headings sit below the caption (h4, h5)."""
+    lines = text.splitlines()
+    first = next((i for i, line in enumerate(lines) if line.strip()), None)
+    if first is not None and re.match(r"#\s+", lines[first]):
+        lines = lines[first + 1 :]
+    return f"<h3>{html.escape(caption)}</h3>" + markdown_to_html("\n".join(lines), shift=2)
 
 
 def _png(path: Path) -> str:
@@ -327,20 +353,24 @@ def write_report(inputs, config: dict, out_html, front_page_md, scorecard: list[
     bad = sum(r["agrees"] == "NO" for r in rows)
     parts.append(
         f"<h2 id='scorecard'>Scorecard</h2><p>{len(rows)} numbers stated by the thesis, {len(rows) - bad} "
-        f"within tolerance (the grid spacing, or the printed precision), {bad} marked.</p><table><thead><tr>"
-        + "".join(f"<th>{k}</th>" for k in rows[0])
+        f"within tolerance (the grid spacing, or the printed precision), {bad} marked; the note says why, from "
+        "the docs.</p><div class='wide'><table><thead><tr>"
+        + "".join(f"<th>{html.escape(k)}</th>" for k in rows[0])
         + "</tr></thead><tbody>"
         if rows
         else "<p>no studies</p>"
     )
     for r in rows:
         cells = "".join(
-            f"<td>{html.escape(format(v, '.5g') if isinstance(v, float) else str(v))}</td>" for v in r.values()
+            f"<td{' class=note' if k == 'note' else ''}>"
+            f"{html.escape(format(v, '.5g') if isinstance(v, float) else str(v))}</td>"
+            for k, v in r.items()
         )
         parts.append(f"<tr{' class=bad' if r['agrees'] == 'NO' else ''}>{cells}</tr>")
-    parts.append("</tbody></table>")
+    if rows:
+        parts.append("</tbody></table></div>")
     for folder, title, intro, figures, tables in present:
-        parts.append(f"<h2 id='{folder}'>{html.escape(title)}</h2><p>{html.escape(intro)}</p>")
+        parts.append(f"<h2 id='{folder}'>{html.escape(title)}</h2>" + markdown_to_html(intro))
         for stem, caption in figures:
             png = files.get((folder, f"{stem}.png"))
             if png is not None:
@@ -357,6 +387,6 @@ def write_report(inputs, config: dict, out_html, front_page_md, scorecard: list[
         for name, caption in tables:
             path = files.get((folder, name))
             if path is not None:
-                parts.append(f"<h4>{html.escape(caption)}</h4>" + markdown_to_html(path.read_text()))
+                parts.append(table_html(path.read_text(), caption))
     parts.append("</body></html>")
     write_text(out_html, "\n".join(parts))

@@ -2,7 +2,7 @@
 
 Axes show angles in degrees (cubes hold radians) and rotation rates in rad/s.
 Cells whose simulation failed are marked with grey crosses; cells whose
-thesis-window average is biased by the start-up transient with white rings.
+thesis-window average is biased by the start-up transient with small white dots.
 """
 
 from __future__ import annotations
@@ -44,11 +44,13 @@ def _mark_cells(ax, cube, x, y, status_name, xs, ys):
             ax.plot(
                 xx[biased],
                 yy[biased],
-                "o",
-                mfc="none",
-                mec="white",
-                ms=3.5,
-                mew=0.7,
+                "o",  # small, thin-edged and half transparent: the contours stay readable through them
+                mfc="white",
+                mec="0.2",
+                mew=0.3,
+                alpha=0.55,
+                ms=2.4,
+                zorder=1.5,  # under the stars of the extrema
                 label=f"thesis window biased >1% ({int(biased.sum())})",
             )
 
@@ -143,40 +145,64 @@ def grid_figure(
     values = cube[group].values
     v_name, p_name = MODE_VARIABLES[mode]
     fig, axes = new_figure(len(values), 2, width=11, height=3.2 * len(values))
-    units = cube[group].attrs.get("units", "")
     for row, value in enumerate(values):
         sub = cube.sel({group: value})
-        label = f"{group} = {value:g} {units}"
+        label = group_label(cube, group, value)
         contour_panel(axes[row, 0], sub, v_name, x, y, ("max", "min"), within, f"velocity, {label}")
         contour_panel(axes[row, 1], sub, p_name, x, y, ("max", "min"), within, f"power, {label}")
     fig.suptitle(title)
     return save_figure(fig, stem)
 
 
+def plain(value: float) -> str:
+    """A number as a label: at most 3 significant digits, never in exponent form (1200, not 1.2e+03)."""
+    value = float(value)
+    if not np.isfinite(value):
+        return str(value)
+    return np.format_float_positional(value, precision=3, unique=True, fractional=False, trim="-")
+
+
+def group_label(cube: xr.Dataset, group: str, value) -> str:
+    """``length = 0.25 m``: a group value in plain digits with its units."""
+    units = cube[group].attrs.get("units", "")
+    return f"{group} = {plain(value)}" + (f" {units}" if units not in ("", "1") else "")
+
+
+def small_multiples(
+    cube: xr.Dataset, group: str, x: str = "bend_angle", y: str = "omega", mode: str = "thesis", title: str = ""
+):
+    """Contour lines of velocity (top row) and power (bottom row), one column per ``group`` value, shared axes.
+
+    Returns the figure and its (2, n) axes, not saved (:func:`all_contours_figure` saves it).
+    """
+    from matplotlib.ticker import MaxNLocator
+
+    values = cube[group].values
+    xs, xlabel = _axis(cube, x)
+    ys, ylabel = _axis(cube, y)
+    fig, axes = new_figure(2, len(values), width=2.5 * len(values) + 0.8, height=5.6, sharex=True, sharey=True)
+    for row, (name, what) in enumerate(zip(MODE_VARIABLES[mode], ("velocity [m/s]", "power [W]"))):
+        for col, value in enumerate(values):
+            ax = axes[row, col]
+            field = cube[name].sel({group: value}).transpose(x, y).values
+            if np.isfinite(field).sum() >= 4:
+                levels = MaxNLocator(8).tick_values(np.nanmin(field), np.nanmax(field))
+                cs = ax.contour(xs, ys, field.T, levels=levels, cmap="viridis", linewidths=0.8)
+                ax.clabel(cs, fontsize=6, fmt=plain)
+            ax.set_title(f"{what.split(' ')[0]}, {group_label(cube, group, value)}", fontsize=8)
+            if row == 1:
+                ax.set_xlabel(xlabel)
+            if col == 0:
+                ax.set_ylabel(f"{what}\n{ylabel}")
+    fig.suptitle(title or f"velocity and power contours by {group} ({mode} average)")
+    return fig, axes
+
+
 def all_contours_figure(
     cube: xr.Dataset, group: str, stem, x: str = "bend_angle", y: str = "omega", mode: str = "thesis", title: str = ""
 ):
-    """Contour lines of every ``group`` value together, one colour each (Figs. 2-5, 2-7)."""
-    import matplotlib
-
-    values = cube[group].values
-    colours = matplotlib.colormaps["viridis"](np.linspace(0, 0.9, len(values)))
-    xs, xlabel = _axis(cube, x)
-    ys, ylabel = _axis(cube, y)
-    fig, axes = new_figure(1, 2, width=11, height=4.5)
-    units = cube[group].attrs.get("units", "")
-    for ax, name, what in zip(axes[0], MODE_VARIABLES[mode], ("velocity [m/s]", "power [W]")):
-        for colour, value in zip(colours, values):
-            field = cube[name].sel({group: value}).transpose(x, y).values
-            if np.isfinite(field).sum() >= 4:
-                cs = ax.contour(xs, ys, field.T, levels=8, colors=[colour], linewidths=0.8)
-                ax.clabel(cs, fontsize=5, fmt="%.3g")
-            ax.plot([], [], color=colour, label=f"{group} = {value:g} {units}")
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel(ylabel)
-        ax.set_title(f"{what}, {mode} average")
-        ax.legend(fontsize=6, loc="lower right")
-    fig.suptitle(title)
+    """Contour lines of every ``group`` value, one panel each, shared axes (Figs. 2-5, 2-7)."""
+    fig, _ = small_multiples(cube, group, x, y, mode, title)
     return save_figure(fig, stem)
 
 

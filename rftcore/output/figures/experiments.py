@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from rftcore.analysis.experiments import FOUR_SPOKE_SCALE, MODELS
+from rftcore.analysis.experiments import FOUR_SPOKE_SCALE, MODEL_LONG_NAMES, MODELS
 from rftcore.model.units import DEG, LBF_IN_N
 from rftcore.output.figures.style import new_figure, save_figure
 
 _MODEL_STYLE = {"thesis": "-", "rig": "--", "thesis_fitted_zeta": ":", "rig_fitted_zeta": "-."}
 _LOAD_COLOURS = ("#1b9e77", "#d95f02", "#7570b3")
+#: The two descriptions of the rig's inertial mass, in short words (MODEL_LONG_NAMES has the long ones).
+_MASS_WORDS = {"thesis": "mass = load / g", "rig": "mass = load / g + spring"}
 
 
 def _secondary_lbf(ax):
@@ -21,27 +23,34 @@ def _secondary_lbf(ax):
     sec.set_xlabel("drawbar [lbf]")
 
 
-def line_figure(stem, wheels, lines, names, quantity, measured=None, models=MODELS, title=""):
-    """Prediction lines (one colour per load, one style per model) of ``names``, with the measurements if given.
+def model_label(model: str) -> str:
+    """The legend label of a rig model: its description, not its code name."""
+    return "RFT: " + MODEL_LONG_NAMES.get(model, model.replace("_", " "))
 
-    ``quantity`` is ``v_avg`` (mm/s) or ``power_avg`` (W); Figs. 3-2, 3-3, 3-5 and 3-6.
+
+def line_plot(wheels, lines, names, quantity, measured=None, models=MODELS, title=""):
+    """The figure of :func:`line_figure`, not saved: one panel per wheel of ``names``.
+
+    Colours are the loads (a legend in each panel, with the measurements), line styles the models (one legend
+    under the panels, in words); the title sits above the panels' own titles (constrained layout).
     """
-    fig, axes = new_figure(1, len(names), width=5.2 * len(names), height=4.0)
+    from matplotlib.lines import Line2D
+
+    fig, axes = new_figure(1, len(names), width=5.2 * len(names), height=4.6)
     scale, unit, label = (1e3, "mm/s", "velocity") if quantity == "v_avg" else (1.0, "W", "power")
     for ax, name in zip(axes[0], names):
         wheel = wheels[name]
         for m in models:
             out = lines[(m, name)]
             for il, load in enumerate(wheel.loads):
-                tag = f"RFT {m}, {load:g} N" if m == models[0] else (f"RFT {m}" if il == 0 else None)
                 ok = np.isfinite(out[quantity][il])  # failed points (runaway, stick) are left out, not drawn as zeros
                 ax.plot(
                     out["drawbar"][ok],
                     out[quantity][il][ok] * scale,
-                    _MODEL_STYLE[m],
+                    _MODEL_STYLE.get(m, "-"),
                     color=_LOAD_COLOURS[il],
                     lw=1.2,
-                    label=tag,
+                    label=f"load {load:g} N" if m == models[0] else None,
                 )
         if measured is not None and name in measured:
             data = measured[name]
@@ -62,17 +71,24 @@ def line_figure(stem, wheels, lines, names, quantity, measured=None, models=MODE
         ax.set_xlabel("drawbar [N]")
         ax.set_ylabel(f"{label} [{unit}]")
         size = f"{'L' if wheel.design == 'four-spoke' else 'R'} = {wheel.length * 100:.3g} cm"
-        ax.set_title(
-            f"{name.replace('_', ' ')}: {size}, {wheel.omega / DEG:.3g} deg/s ({wheel.source})",
-            pad=24 if wheel.design == "four-spoke" else 6,
-        )
+        ax.set_title(f"{name.replace('_', ' ')}: {size}, {wheel.omega / DEG:.3g} deg/s ({wheel.source})")
         ax.grid(alpha=0.3)
         if wheel.design == "four-spoke":
             _secondary_lbf(ax)
-        ax.legend(fontsize=6, ncol=2)
+        ax.legend(fontsize=6, ncol=2 if measured is not None and name in measured else 1)
+    styles = [Line2D([], [], linestyle=_MODEL_STYLE.get(m, "-"), color="k", lw=1.2) for m in models]
+    fig.legend(styles, [model_label(m) for m in models], loc="outside lower center", ncol=2, fontsize=7)
     if title:
-        fig.suptitle(title, y=1.15 if wheels[names[0]].design == "four-spoke" else 1.02)
-    return save_figure(fig, stem)
+        fig.suptitle(title)
+    return fig
+
+
+def line_figure(stem, wheels, lines, names, quantity, measured=None, models=MODELS, title=""):
+    """Prediction lines (one colour per load, one style per model) of ``names``, with the measurements if given.
+
+    ``quantity`` is ``v_avg`` (mm/s) or ``power_avg`` (W); Figs. 3-2, 3-3, 3-5 and 3-6.
+    """
+    return save_figure(line_plot(wheels, lines, names, quantity, measured, models, title), stem)
 
 
 def scaled_figure(stem, wheels, lines, measured, collapse):
@@ -119,7 +135,7 @@ def scaled_figure(stem, wheels, lines, measured, collapse):
                     _MODEL_STYLE[m],
                     color=_LOAD_COLOURS[il],
                     lw=1.0,
-                    label="RFT large" + (" (thesis)" if m == "thesis" else " (rig)") if il == 0 else None,
+                    label=f"RFT large, {_MASS_WORDS[m]}" if il == 0 else None,
                 )
                 if m == "rig":
                     ax.plot(
@@ -128,7 +144,7 @@ def scaled_figure(stem, wheels, lines, measured, collapse):
                         linestyle=(0, (1, 1)),
                         color=_LOAD_COLOURS[il],
                         lw=1.0,
-                        label="RFT small scaled (rig)" if il == 0 else None,
+                        label=f"RFT small scaled, {_MASS_WORDS['rig']}" if il == 0 else None,
                     )
         ax.set_xlabel("drawbar at the large scale [N]")
         ax.set_ylabel(f"{label} [{unit}]")
@@ -163,7 +179,7 @@ def fit_figure(stem, fits):
             fit.scan_objectives,
             "o-" if name == "thesis" else "s--",
             ms=3,
-            label=f"{name} mass model: k = {fit.multiplier:.3g}",
+            label=f"{_MASS_WORDS.get(name, name)}: k = {fit.multiplier:.3g}",
         )
     ax.axvline(1.0, color="0.5", lw=0.8)
     ax.set_xlabel("zeta multiplier k (1 = thesis sand, zeta_hat = 2.576 / 9.81)")
