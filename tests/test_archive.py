@@ -187,7 +187,9 @@ def test_cli(results, tmp_path, capsys):
     assert main(["open-archive", str(good)]) == 0
     out = capsys.readouterr().out
     assert "results/study/cube.nc" in out and "chi=2" in out and "omega=3" in out
-    assert main(["open-archive", str(bad)]) == 0  # only the cubes' own checksums matter for opening them
+    assert main(["open-archive", str(bad)]) == 1  # verified first: a tampered archive is not opened
+    assert "results/study/table.csv" in capsys.readouterr().err
+    assert main(["open-archive", "--no-verify", str(bad)]) == 0  # then only the cubes' own checksums matter
     capsys.readouterr()
     assert main(["open-archive", str(tmp_path / "absent.tar.gz")]) == 1
     with pytest.raises(SystemExit) as exc:

@@ -44,7 +44,7 @@ def test_trajectory_file(tmp_path, capsys):
     ds = xr.load_dataset(path)
     assert ds["v_x"].attrs["units"] == "m s-1" and ds.sizes["time"] > 1000
     assert ds.attrs["Conventions"] == "CF-1.10"
-    assert float(ds["time"][-1]) == pytest.approx(25.0)
+    assert float(ds["time"][-1]) == pytest.approx(25.0)  # the whole --duration, whatever the averaging needs
 
 
 @pytest.mark.parametrize(
@@ -89,4 +89,4 @@ def test_bad_design_exits_2(argv, named, capsys):
 
 def test_console_script_runs():
     out = subprocess.run([sys.executable, "-m", "rftcore.cli", "simulate", "cylinder"], capture_output=True, text=True)
-    assert out.returncode == 2 and "--width" in out.stderr
+    assert out.returncode == 2 and "--tread-width" in out.stderr

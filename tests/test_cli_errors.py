@@ -119,6 +119,24 @@ CASES = [
     ("simulate", ["simulate", "cylinder", "--radius", "0.1", "--width", "0.1", "--omega", "1"], "--mass"),
     ("simulate", ["simulate", "cylinder", "--radius", "0.1", "--width", "0.1", "--mass", "1"], "--omega"),
     ("simulate", ["simulate"], "design"),
+    # output paths, checked before anything is simulated
+    ("simulate", FOUR_SPOKE + ["--trajectory", "/nonexistent/dir/t.nc"], "--trajectory"),
+    ("simulate", FOUR_SPOKE + ["--trajectory", "t.csv"], "--trajectory"),
+    ("simulate", FOUR_SPOKE + ["--trajectory", "."], "--trajectory"),
+    # the rate and the *-deg flags, in the unit given
+    ("simulate", FOUR_SPOKE + ["--omega", "-1"], "--omega"),
+    ("simulate", FOUR_SPOKE_RAD + ["--bend-angle-deg", "150", "--omega-deg-per-s", "-25"], "--omega-deg-per-s"),
+    # the config's names and their old spellings: the error names the one given
+    ("simulate", FOUR_SPOKE + ["--tread-width", "0"], "--tread-width"),
+    ("simulate", TRIANGLE + ["--triangle-width", "inf"], "--triangle-width"),
+    # flags that do not apply to the design
+    ("simulate", SUPERBALL + ["--bend-angle-deg", "150"], "--bend-angle-deg"),
+    ("simulate", CYLINDER + ["--chi", "2"], "--chi"),
+    ("simulate", FOUR_SPOKE + ["--radius", "0.1"], "--radius"),
+    ("simulate", TRIANGLE + ["--length", "0.1"], "--length"),
+    ("simulate", SUPERBALL + ["--vertex-offset", "0.05"], "--vertex-offset"),
+    ("simulate", SUPERBALL + ["--triangle-width", "0.05"], "--triangle-width"),
+    ("simulate", FOUR_SPOKE + ["--contact-smoothing", "1e-4"], "--contact-smoothing"),
     # simulate, the other designs
     ("simulate", SUPERBALL + ["--radius", "0"], "--radius"),
     ("simulate", SUPERBALL + ["--chi", "nan"], "--chi"),
@@ -158,14 +176,17 @@ CASES = [
     ("animate", ANIMATE + ["--max-steps", "x"], "--max-steps"),
     ("animate", ANIMATE + ["--gif"], "--gif"),
     ("animate", ["animate"], "--output"),
+    ("animate", ANIMATE + ["--output", "/nonexistent/dir/ball.gif"], "--output"),
+    ("animate", ANIMATE + ["--output", "ball.png"], "--output"),
+    ("animate", ANIMATE + ["--length", "0.1"], "--length"),
     # archives
     ("verify-archive", ["verify-archive", "a.tar.gz", "b.tar.gz"], "b.tar.gz"),
     ("verify-archive", ["verify-archive", "--fast", "a.tar.gz"], "--fast"),
     ("open-archive", ["open-archive"], "FILE"),
     ("open-archive", ["open-archive", "a.tar.gz", "b.tar.gz"], "b.tar.gz"),
     ("open-archive", ["open-archive", "--list", "a.tar.gz"], "--list"),
-    # the top-level parser
-    ("rft", [], "command"),
+    ("open-archive", ["open-archive", "--no-verify"], "FILE"),
+    # the top-level parser (no arguments at all prints the whole help: tests/test_cli_interface.py)
     ("rft", ["simulat"], "simulat"),
 ]
 

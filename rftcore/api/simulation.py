@@ -1,32 +1,90 @@
 """Python API: validate inputs, pack them for the kernels, unpack results.
 
 :func:`simulate` runs one wheel at one condition; :func:`sweep` runs many in
-one batched kernel call, on threads.  Inputs are SI (rad, rad/s, m, kg, N);
-degrees appear only in the CLI and config layers.
+one batched kernel call, on threads (a dict of arrays, or with ``as_dataset`` an
+xarray Dataset over ``point`` whose variables carry ``units`` and ``long_name``
+from :data:`FIELD_ATTRS`).  Inputs are SI (rad, rad/s, m, kg, N); degrees
+appear only in the CLI and config layers.  An argument of the wrong type raises
+TypeError naming it and the type expected.
 """
 
 from __future__ import annotations
 
 import math
+import reprlib
 import sys
 import threading
+from collections.abc import Iterable, Mapping
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+import xarray as xr
 
 from rftcore.api.packing import COLUMNS, INTEGER_FIELDS, SWEEP_FIELDS, derived, pack
 from rftcore.api.settings import Conditions, Result, SolverSettings
 from rftcore.api.trajectory import trajectory_dataset
 from rftcore.kernels import batch, layout
 from rftcore.model.geometry import WheelGeometry
-from rftcore.model.status import Status
+from rftcore.model.status import Status, flag_meanings
 
-__all__ = ["Conditions", "Result", "SolverSettings", "SWEEP_FIELDS", "simulate", "sweep"]
+__all__ = ["FIELD_ATTRS", "Conditions", "Result", "SolverSettings", "SWEEP_FIELDS", "simulate", "sweep"]
+
+#: Every field of a sweep: name -> (units, long_name), in ``SWEEP_FIELDS`` order.  The one statement of them:
+#: ``sweep(..., as_dataset=True)`` uses it, and so should ``api.cubes.VARIABLES`` (cubes imports this module).
+FIELD_ATTRS = {
+    "status": ("1", "simulation status"),
+    "v_avg": ("m s-1", "mean forward axle speed"),
+    "power_avg": ("W", "mean power dissipated (omega x torque)"),
+    "slip": ("1", "slip 1 - v_avg / (omega R_outer)"),
+    "cost_of_transport": ("1", "cost of transport P / (m g v)"),
+    "axle_height_avg": ("m", "mean axle height above the surface"),
+    "sinkage_avg": ("m", "mean depth of the lowest body point below the surface"),
+    "v_spread": ("m s-1", "max - min of single-interval mean speeds in the window"),
+    "power_spread": ("W", "max - min of single-interval mean powers in the window"),
+    "v_drift": ("m s-1", "exact mode: last window minus the window before"),
+    "power_drift": ("W", "exact mode: last window minus the window before"),
+    "n_markers": ("1", "upward v_z crossings found (period markers)"),
+    "t_first": ("s", "averaging window start"),
+    "t_last": ("s", "averaging window end"),
+    "n_steps": ("1", "integrator steps"),
+    "n_rhs": ("1", "right-hand-side evaluations"),
+    "t_reached": ("s", "simulated time reached"),
+    "thesis_status": ("1", "status of the thesis window (crossings U..V, eqs. 1.21-1.22)"),
+    "thesis_v_avg": ("m s-1", "mean forward axle speed between crossings U and V (thesis, eq. 1.21)"),
+    "thesis_power_avg": ("W", "mean power between crossings U and V (thesis, eq. 1.22)"),
+}
+#: The status codes, stored as CF flag variables (``flag_values``/``flag_meanings``; no ``units``).
+FLAG_FIELDS = ("status", "thesis_status")
+
+
+def _type_error(name, value, expected):
+    return TypeError(f"{name} = {reprlib.repr(value)}: must be {expected}, not {type(value).__name__}")
+
+
+def _items(name, value, kind, what):
+    """``value`` as a list of ``kind``: one of them, or a sequence of them (TypeError naming ``name``)."""
+    if isinstance(value, kind):
+        return [value]
+    if isinstance(value, Mapping):
+        raise _type_error(name, value, f"a {what} or a list of them ({what}(**mapping) builds one from a mapping)")
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise _type_error(name, value, f"a {what} or a list of them")
+    items = list(value)
+    for i, item in enumerate(items):
+        if not isinstance(item, kind):
+            raise _type_error(f"{name}[{i}]", item, f"a {what}")
+    return items
+
+
+def _check_solver(solver):
+    if not isinstance(solver, SolverSettings):
+        raise _type_error("solver", solver, "a rftcore.SolverSettings")
+    return solver.validate()
 
 
 def _broadcast(geometry, conditions):
-    geoms = [geometry] if isinstance(geometry, WheelGeometry) else list(geometry)
-    conds = [conditions] if isinstance(conditions, Conditions) else list(conditions)
+    geoms = _items("geometries", geometry, WheelGeometry, "rftcore.WheelGeometry")
+    conds = _items("conditions", conditions, Conditions, "rftcore.Conditions")
     if len(geoms) == 1 and len(conds) > 1:
         geoms = geoms * len(conds)
     if len(conds) == 1 and len(geoms) > 1:
@@ -37,10 +95,22 @@ def _broadcast(geometry, conditions):
         )
     for c in conds:
         c.validate()
-    for g in geoms:
-        if not isinstance(g, WheelGeometry):
-            raise ValueError(f"geometry = {g!r}: must be a rftcore.WheelGeometry")
     return geoms, conds
+
+
+def _dataset(result: dict, solver: SolverSettings) -> xr.Dataset:
+    """The fields of a sweep as a Dataset over ``point``, with units and long names (flags for the statuses)."""
+    data = {}
+    for name in SWEEP_FIELDS:
+        units, long_name = FIELD_ATTRS[name]
+        attrs = {"units": units, "long_name": long_name}
+        if name in FLAG_FIELDS:
+            del attrs["units"]
+            attrs.update(flag_values=np.arange(len(Status), dtype=np.int64), flag_meanings=flag_meanings())
+        data[name] = ("point", result[name], attrs)
+    n = len(result["status"])
+    point = ("point", np.arange(n, dtype=np.int64), {"long_name": "point index (order of the inputs)"})
+    return xr.Dataset(data, coords={"point": point}, attrs={"averaging": solver.averaging})
 
 
 def sweep(
@@ -50,16 +120,20 @@ def sweep(
     threads: int = 1,
     progress: bool = False,
     chunk: int | None = None,
-) -> dict:
+    as_dataset: bool = False,
+) -> dict | xr.Dataset:
     """Simulate paired (geometry, conditions) points; returns {field: array} (see ``SWEEP_FIELDS``).
 
+    ``geometries`` and ``conditions`` are each one ``WheelGeometry``/``Conditions`` (shared by every point) or
+    a list of them (one per point).  With ``as_dataset`` the result is an ``xarray.Dataset`` over ``point``:
+    every field with ``units`` and ``long_name`` (:data:`FIELD_ATTRS`), the statuses as CF flag variables.
     Points run on ``threads`` threads in chunks; each point's numbers do not
     depend on the thread count.  ``progress`` prints a counter to stderr.
     """
-    solver.validate()
-    if not (isinstance(threads, (int, np.integer)) and threads >= 1):
-        raise ValueError(f"threads = {threads!r}: must be an integer >= 1")
     geoms, conds = _broadcast(geometries, conditions)
+    _check_solver(solver)
+    if not (isinstance(threads, (int, np.integer)) and not isinstance(threads, bool) and threads >= 1):
+        raise ValueError(f"threads = {threads!r}: must be an integer >= 1")
     n = len(conds)
     args = pack(geoms, conds, solver)
     out = np.full((n, layout.N_OUT), np.nan)
@@ -86,13 +160,20 @@ def sweep(
     for name, col in COLUMNS.items():
         result[name] = out[:, col].astype(np.int64) if name in INTEGER_FIELDS else out[:, col].copy()
     result["slip"], result["cost_of_transport"] = derived(out, geoms, conds)
-    return {k: result[k] for k in SWEEP_FIELDS}
+    result = {k: result[k] for k in SWEEP_FIELDS}
+    return _dataset(result, solver) if as_dataset else result
 
 
 def simulate(
     geometry: WheelGeometry, conditions: Conditions, solver: SolverSettings = SolverSettings(), trajectory: bool = False
 ) -> Result:
     """Simulate one wheel at one condition; with ``trajectory`` attach the path as an xarray Dataset."""
+    if not isinstance(geometry, WheelGeometry):
+        raise _type_error("geometry", geometry, "a rftcore.WheelGeometry (rftcore.four_spoke(...), ...)")
+    if not isinstance(conditions, Conditions):
+        raise _type_error(
+            "conditions", conditions, "a rftcore.Conditions (rftcore.Conditions(omega=..., mass=..., width=...))"
+        )
     row = sweep(geometry, conditions, solver)
     fields = {k: (row[k][0].item()) for k in SWEEP_FIELDS}
     fields["status"] = Status(fields["status"])
