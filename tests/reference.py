@@ -114,3 +114,54 @@ def average_scipy(geometry, conditions, duration, crossings=(3, 6), rtol=1e-4, a
     u, v = crossings[0] - 1, crossings[1] - 1
     dt = t_ev[v] - t_ev[u]
     return (y_ev[v, 2] - y_ev[u, 2]) / dt, (y_ev[v, 4] - y_ev[u, 4]) / dt, sol.nfev
+
+
+# --- Steady-state checks (twins of rftcore.kernels.steady and the integrator's marker filter) ---
+
+
+def accepted_crossings_numpy(times, min_period):
+    """The period markers among upward v_z crossing times (s, in order): chatter removed.
+
+    A crossing is kept when it is the first or at least ``min_period`` (s) after the last kept one; ``min_period``
+    inf keeps none (a wheel with no rotational period), 0 keeps all.
+    """
+    kept = []
+    if not np.isfinite(min_period):
+        return np.array(kept)
+    for t in times:
+        if not kept or t - kept[-1] >= min_period:
+            kept.append(t)
+    return np.array(kept)
+
+
+def settled_average_numpy(marks, steady_rtol, v_floor, p_floor):
+    """Mean over the last quarter of a run against the quarter before, from the (t, x, E) at 1/2, 3/4 and 1 of it.
+
+    ``marks`` : rows (t s, x m, E J, ...) at the three times.  Returns (status name, v m/s, P W, v_drift m/s,
+    P_drift W): ``ok`` when |v_drift| <= steady_rtol (|v| + v_floor) and the same for P; otherwise ``runaway`` where
+    the wheel goes backwards ever faster (v < 0 and v_drift < 0), else ``no_steady_state``.
+    """
+    marks = np.asarray(marks, float)
+    t, x, e = marks[:, 0], marks[:, 1], marks[:, 2]
+    v_prev, v = (x[1] - x[0]) / (t[1] - t[0]), (x[2] - x[1]) / (t[2] - t[1])
+    p_prev, p = (e[1] - e[0]) / (t[1] - t[0]), (e[2] - e[1]) / (t[2] - t[1])
+    dv, dp = v - v_prev, p - p_prev
+    if abs(dv) <= steady_rtol * (abs(v) + v_floor) and abs(dp) <= steady_rtol * (abs(p) + p_floor):
+        status = "ok"
+    elif v < 0 and dv < 0:
+        status = "runaway"
+    else:
+        status = "no_steady_state"
+    return status, v, p, dv, dp
+
+
+def thesis_check_numpy(v_thesis, p_thesis, settled_status, v_settled, p_settled, transient_rtol, v_floor, p_floor):
+    """Status name of a thesis window against the settled average: the settled status unless ``ok``, then
+    ``transient`` where v or P differs by more than transient_rtol (|settled| + floor), else ``ok``."""
+    if settled_status != "ok":
+        return settled_status
+    if transient_rtol <= 0:
+        return "ok"
+    off_v = abs(v_thesis - v_settled) > transient_rtol * (abs(v_settled) + v_floor)
+    off_p = abs(p_thesis - p_settled) > transient_rtol * (abs(p_settled) + p_floor)
+    return "transient" if off_v or off_p else "ok"

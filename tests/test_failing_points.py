@@ -2,12 +2,15 @@
 
 Two tiny Snakemake runs with config overrides only (no kernel change):
 
-- ``failing``: ``mass_study`` with ``drawbar: 1000`` N over mass [30, 300, 1e4] kg (30 kg is dragged backwards:
-  ``no_steady_state``, its thesis window going backwards; 300 kg still drives: ``ok``; 1e4 kg sinks ten outer
-  radii, the default ``SolverSettings.sink_limit``: ``sank``), and ``superball`` with ``contact_smoothing: 0``
-  (the thesis' step rule) and ``solver.max_steps: 20000`` (chi = 1 chatters: ``step_budget``; chi = 0.5 finishes).
+- ``failing``: ``mass_study`` with ``drawbar: 1000`` N over mass [30, 300, 1e4] kg (30 kg is dragged backwards
+  ever faster until the runaway speed limit stops it: ``runaway``; 300 kg still drives: ``ok``; 1e4 kg sinks ten
+  outer radii, the default ``SolverSettings.sink_limit``: ``sank``), and ``superball`` with ``contact_smoothing: 0``
+  (the thesis' step rule) and ``solver.max_steps: 20000`` (chi = 1 chatters: ``step_budget``; chi = 0.5 finishes,
+  one of its thesis windows lying in the start-up transient: ``transient``).
 - ``short``: ``four_spoke`` with ``solver.exact_turns: 1``, one turn where exact averaging needs
-  2 periods + 1 = 9 crossings: ``too_few_crossings`` everywhere, and the study still writes its figures and tables.
+  2 periods + 1 = 9 crossings: the thesis window is ``too_few_crossings`` everywhere, the settled average falls back
+  to the last quarter of the turn against the one before (one period each): ``ok`` at one point,
+  ``no_steady_state`` at the others, and the study still writes its figures and tables.
 
 The two runs go side by side (threads). Determinism: the failing run's chunks, rerun in this process with 1 and
 2 threads and twice with 1, are bit-identical to each other and to the chunk files Snakemake wrote.
@@ -51,16 +54,20 @@ FAILING = {
 }
 SHORT = {**TINY, "chunk_size": 100, "solver": {"exact_turns": 1}}
 
-# study -> (selection, expected status, expected thesis-window status)
+# study -> (selection, expected statuses, expected thesis-window statuses): every point of the selection has one
 EXPECTED = {
     "mass_study": [
-        ({"mass": 30.0}, Status.NO_STEADY_STATE, Status.OK),
-        ({"mass": 300.0}, Status.OK, Status.OK),
-        ({"mass": 10000.0}, Status.SANK, Status.SANK),
+        ({"mass": 30.0}, {Status.RUNAWAY}, {Status.RUNAWAY}),
+        ({"mass": 300.0}, {Status.OK}, {Status.OK}),
+        ({"mass": 10000.0}, {Status.SANK}, {Status.SANK}),
     ],
-    "superball": [({"chi": 0.5}, Status.OK, Status.OK), ({"chi": 1.0}, Status.STEP_BUDGET, Status.STEP_BUDGET)],
-    "four_spoke": [({}, Status.TOO_FEW_CROSSINGS, Status.TOO_FEW_CROSSINGS)],
+    "superball": [
+        ({"chi": 0.5}, {Status.OK}, {Status.OK, Status.TRANSIENT}),
+        ({"chi": 1.0}, {Status.STEP_BUDGET}, {Status.STEP_BUDGET}),
+    ],
+    "four_spoke": [({}, {Status.OK, Status.NO_STEADY_STATE}, {Status.TOO_FEW_CROSSINGS})],
 }
+THESIS_NUMBERS = {Status.OK, Status.TRANSIENT}  # thesis-window statuses whose numbers are kept
 FAILED_VARIABLES = ("v_avg", "power_avg", "slip", "cost_of_transport", "sinkage_avg", "axle_height_avg")
 
 
@@ -92,26 +99,26 @@ def test_workflow_finishes_every_output_of_a_study_with_failed_points(runs, stud
 @pytest.mark.parametrize("study", list(EXPECTED))
 def test_failed_points_are_nan_with_their_status(runs, study):
     ds = cube(runs, study)
-    for selection, status, thesis_status in EXPECTED[study]:
+    found = set()
+    for selection, statuses, thesis_statuses in EXPECTED[study]:
         part = ds.sel(selection)
-        assert (part["status"] == status).all(), (selection, part["status"].values)
-        assert (part["thesis_status"] == thesis_status).all(), (selection, part["thesis_status"].values)
+        status = part["status"].values
+        thesis_status = part["thesis_status"].values
+        assert np.isin(status, list(statuses)).all(), (selection, status)
+        assert np.isin(thesis_status, list(thesis_statuses)).all(), (selection, thesis_status)
+        found |= set(np.unique(status))
         for name in FAILED_VARIABLES:  # NaN exactly where the point failed
-            values = part[name].values
-            assert np.isnan(values).all() if status != Status.OK else np.isfinite(values).all(), (selection, name)
+            assert (np.isfinite(part[name].values) == (status == Status.OK)).all(), (selection, name)
         for name in ("thesis_v_avg", "thesis_power_avg"):  # the thesis window has its own status
-            values = part[name].values
-            assert np.isnan(values).all() if thesis_status != Status.OK else np.isfinite(values).all(), (
-                selection,
-                name,
-            )
-    assert set(np.unique(ds["status"].values)) == {s for _, s, _ in EXPECTED[study]}
+            kept = np.isin(thesis_status, list(THESIS_NUMBERS))
+            assert (np.isfinite(part[name].values) == kept).all(), (selection, name)
+    assert found <= {s for _, ss, _ in EXPECTED[study] for s in ss} and Status.OK in found
 
 
 def test_each_failure_is_the_one_intended(runs):
     mass = cube(runs, "mass_study")
-    dragged = mass.sel(mass=30.0)
-    assert (dragged["thesis_v_avg"] < -1.0).all()  # dragged backwards by the drawbar, metres per second
+    dragged = mass.sel(mass=30.0)  # dragged backwards by the drawbar until the runaway limit ends the run
+    assert (dragged["t_reached"] < 0.9 * 5 * 2 * np.pi / dragged["omega"]).all()  # stopped before its 5 turns
     assert (mass.sel(mass=300.0)["v_avg"] > 0).all()  # heavy enough to pull 1000 N forwards
     sunk = mass.sel(mass=10000.0)
     assert (sunk["t_reached"] < 0.5 * 5 * 2 * np.pi / sunk["omega"]).all()  # stopped early, not at 5 turns
@@ -125,9 +132,9 @@ def test_each_failure_is_the_one_intended(runs):
 @pytest.mark.parametrize(
     "study, counts",
     [
-        ("mass_study", {"ok": 4, "no_steady_state": 4, "sank": 4}),
+        ("mass_study", {"ok": 4, "runaway": 4, "sank": 4}),
         ("superball", {"ok": 2, "step_budget": 2}),
-        ("four_spoke", {"too_few_crossings": 8}),
+        ("four_spoke", {"ok": 1, "no_steady_state": 7}),
     ],
 )
 def test_run_log_counts_points_per_status(runs, study, counts):

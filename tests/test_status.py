@@ -25,8 +25,14 @@ def assert_failed(result, status):
 
 
 def test_too_short_for_the_crossings(wheel):
-    assert_failed(simulate(*wheel, SolverSettings(duration=5.0)), Status.TOO_FEW_CROSSINGS)
-    assert_failed(simulate(*wheel, SolverSettings(averaging="exact", duration=20.0)), Status.TOO_FEW_CROSSINGS)
+    # thesis mode: crossing V is not reached within its 5 s, so there is no thesis window; the run goes on to the
+    # exact mode's duration (to check the window), and the settled average of that run is the answer
+    r = simulate(*wheel, SolverSettings(duration=5.0))
+    assert r.status == Status.OK and r.thesis_status == Status.TOO_FEW_CROSSINGS
+    assert math.isnan(r.thesis_v_avg) and r.t_first > 5.0 and math.isfinite(r.v_avg)
+    # exact mode, 20 s: five crossings, too few for two windows of four periods; the quarters of the run (the
+    # fallback) disagree: the wheel is still in its start-up
+    assert_failed(simulate(*wheel, SolverSettings(averaging="exact", duration=20.0)), Status.NO_STEADY_STATE)
 
 
 def test_wheel_sinks_below_the_limit(wheel):
@@ -44,10 +50,12 @@ def test_cylinder_under_the_leading_edge_rule_gets_no_traction():
     # alone (section 2.2 rule): the spinning cylinder digs in place and cannot push itself along (docs/model.md)
     g = cylinder(0.08, 200)
     c = Conditions(omega=30 * DEG, mass=4.0, width=0.15, drawbar=2.0, initial_axle_height=-0.02)
-    r = simulate(g, c, SolverSettings(duration=20.0))
-    assert r.status == Status.OK
-    assert abs(r.v_avg) < 1e-4 * c.omega * g.outer_radius
-    assert r.power_avg > 0  # it spins in place, dissipating
+    # It used to be "ok" (v 3e-7 m/s) from a thesis window of 3.5 microseconds: crossings of contact chatter.
+    # A round wheel has no period, so no crossing is a period marker; resolving its settled motion under the step
+    # rule collapses the step (issue 15): never ok.
+    r = simulate(g, c, SolverSettings(duration=20.0, max_steps=100_000))
+    assert_failed(r, Status.STEP_BUDGET)
+    assert r.thesis_status == Status.STEP_BUDGET and r.n_markers == 0
 
 
 def test_no_steady_state_when_windows_disagree(wheel):

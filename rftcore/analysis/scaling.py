@@ -226,7 +226,8 @@ def collapse_summary(rows: list[dict]) -> list[dict]:
     for tol in dict.fromkeys(r["tolerance"] for r in rows):
         for design in ["all"] + list(dict.fromkeys(r["design"] for r in rows)):
             sel = [r for r in rows if r["tolerance"] == tol and (design == "all" or r["design"] == design)]
-            ok = [r for r in sel if r["status_base"] == "ok" and r["status_twin"] == "ok"]
+            comparable = ("ok", "transient")  # a thesis window kept with its TRANSIENT flag still obeys the law
+            ok = [r for r in sel if r["status_base"] in comparable and r["status_twin"] in comparable]
             worst = lambda key, ok=ok: max((abs(r[key]) for r in ok), default=math.nan)
             rtols = sorted({r["rtol"] for r in sel})
             out.append(

@@ -53,8 +53,8 @@ VARIABLES = {
     "cost_of_transport": ("1", "cost of transport P / (m g v)"),
     "v_spread": ("m s-1", "max - min of single-interval mean speeds in the window"),
     "power_spread": ("W", "max - min of single-interval mean powers in the window"),
-    "v_drift": ("m s-1", "exact mode: last window minus the window before"),
-    "power_drift": ("W", "exact mode: last window minus the window before"),
+    "v_drift": ("m s-1", "last window minus the window before (thesis mode: thesis window minus settled)"),
+    "power_drift": ("W", "last window minus the window before (thesis mode: thesis window minus settled)"),
     "t_first": ("s", "averaging window start"),
     "t_last": ("s", "averaging window end"),
     "n_steps": ("1", "integrator steps"),
@@ -198,8 +198,13 @@ def merge_chunks(spec: SweepSpec, parts) -> xr.Dataset:
 
 
 def transient_bias(cube: xr.Dataset, threshold: float) -> xr.DataArray:
-    """1 where the thesis-window average of v or P differs from the settled one by more than ``threshold``."""
-    both = (cube["status"] == 0) & (cube["thesis_status"] == 0)
+    """1 where the thesis-window average of v or P differs from the settled one by more than ``threshold``.
+
+    The plain relative difference (no floors), beside ``thesis_status`` TRANSIENT, which the kernel sets with the
+    floors of the steady-state check (|dv| > transient_rtol (|v| + 1e-3 omega R)); they differ only where v or P
+    is near zero.
+    """
+    both = (cube["status"] == Status.OK) & cube["thesis_status"].isin([Status.OK, Status.TRANSIENT])
     dv = abs(cube["thesis_v_avg"] / cube["v_avg"] - 1)
     dp = abs(cube["thesis_power_avg"] / cube["power_avg"] - 1)
     flag = (both & ((dv > threshold) | (dp > threshold))).astype(np.int8)

@@ -22,13 +22,39 @@ from rftcore.kernels.layout import (
     S_ATOL,
     S_MAX_STEP,
     S_MAX_STEPS,
+    S_MIN_PERIOD,
     S_REFINE,
     S_RTOL,
+    S_RUN_T_END,
     S_STOP_AFTER,
     S_T_END,
+    S_THESIS_T_END,
+    S_TRANSIENT_RTOL,
+    S_V_LIMIT,
     S_Z_FLOOR,
 )
 from rftcore.model.geometry import WheelGeometry
+
+
+def min_period(geometry: WheelGeometry, omega: float, fraction: float) -> float:
+    """Shortest interval (s) between period markers: ``fraction`` of the rotational period 2 pi / (omega n_sym).
+
+    inf for a wheel with no rotational period (``symmetry`` 0: every crossing is contact chatter), 0 (keep all)
+    where the symmetry is unknown (None).
+    """
+    if geometry.symmetry is None:
+        return 0.0
+    if geometry.symmetry == 0:
+        return np.inf
+    return fraction * 2.0 * np.pi / (omega * geometry.symmetry)
+
+
+def runaway_speed(geometry: WheelGeometry, conditions: Conditions, solver: SolverSettings) -> float:
+    """Axle speed (m/s) that ends a run as RUNAWAY: 10 omega R_out + 10 sqrt(g R_out) unless set."""
+    if solver.runaway_speed is not None:
+        return float(solver.runaway_speed)
+    r = geometry.outer_radius
+    return 10.0 * conditions.omega * r + 10.0 * np.sqrt(conditions.gravity * r)
 
 
 def pack(geometries: Sequence[WheelGeometry], conditions: Sequence[Conditions], solver: SolverSettings):
@@ -72,11 +98,19 @@ def pack(geometries: Sequence[WheelGeometry], conditions: Sequence[Conditions], 
             duration,
             solver.rtol,
             solver.atol,
-            solver.max_step or 0.0,
+            solver.resolved_max_step(c.omega),
             solver.refine,
             solver.max_steps,
             -sink,
             0,
+        )
+        # batch.run_points goes on to run_duration (a trajectory keeps the mode's own duration)
+        solver_rows[i, [S_MIN_PERIOD, S_V_LIMIT, S_THESIS_T_END, S_TRANSIENT_RTOL, S_RUN_T_END]] = (
+            min_period(g, c.omega, solver.min_period_fraction),
+            runaway_speed(g, c, solver),
+            duration if solver.averaging == "thesis" else 0.0,
+            solver.transient_rtol,
+            solver.run_duration(c.omega),
         )
         y0[i, 3] = c.initial_axle_height
         v_floor[i] = 1e-3 * c.omega * g.outer_radius

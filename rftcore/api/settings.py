@@ -58,7 +58,10 @@ class SolverSettings:
     ``duration`` None means two full turns (4 pi / omega; A.1 runs 25 s at
     27 deg/s, 1.9 turns) in thesis mode and ``exact_turns`` turns in exact
     mode.  ``max_step`` None is MATLAB's 0.1 * duration.  ``sink_limit`` None
-    is 10 outer radii below the surface.
+    is 10 outer radii below the surface.  Thesis mode integrates on to the
+    exact mode's duration to check its window against the settled motion
+    (``transient_rtol``; status TRANSIENT).  ``min_period_fraction`` and
+    ``runaway_speed``: see docs/model.md, "Statuses and what ok means".
     """
 
     averaging: str = "thesis"
@@ -76,6 +79,9 @@ class SolverSettings:
     contact_smoothing: float = 0.0  # m/s; 0 is the thesis' step rule for solid wheels
     direction_smoothing: float = 0.0  # m/s; gamma from v / sqrt(|v|^2 + this^2); 0 is the thesis
     marker_capacity: int = 4096
+    transient_rtol: float = 0.01  # thesis window against the settled average (config solver.transient_flag)
+    min_period_fraction: float = 1e-3  # crossings closer than this x 2 pi / (omega n_sym) are contact chatter
+    runaway_speed: float | None = None  # m/s; None: 10 omega R_outer + 10 sqrt(g R_outer)
 
     def validate(self):
         if self.averaging not in AVERAGING_MODES:
@@ -107,15 +113,36 @@ class SolverSettings:
             check_finite("sink_limit", self.sink_limit, 0.0, low_open=True, unit="m")
         check_finite("contact_smoothing", self.contact_smoothing, 0.0, unit="m/s")
         check_finite("direction_smoothing", self.direction_smoothing, 0.0, unit="m/s")
+        check_finite("transient_rtol", self.transient_rtol, 0.0)
+        check_finite("min_period_fraction", self.min_period_fraction, 0.0, 1.0)
+        if self.runaway_speed is not None:
+            check_finite("runaway_speed", self.runaway_speed, 0.0, low_open=True, unit="m/s")
         if not (isinstance(self.marker_capacity, (int, np.integer)) and self.marker_capacity >= 3):
             raise ValueError(f"marker_capacity = {self.marker_capacity!r}: must be an integer >= 3")
         return self
 
     def resolved_duration(self, omega: float) -> float:
+        """The averaging mode's own duration (s): the thesis window's crossings must lie within it."""
         if self.duration is not None:
             return float(self.duration)
         turns = 2.0 if self.averaging == "thesis" else self.exact_turns
         return turns * 2.0 * math.pi / omega
+
+    def run_duration(self, omega: float) -> float:
+        """How long a point is integrated (s): exact mode its duration; thesis mode at least ``exact_turns`` turns.
+
+        Thesis mode runs on past its own duration (and past crossing V) only to check its window against the
+        settled motion (a given ``duration`` still bounds where crossing V may lie); its max step stays 0.1 of its
+        own duration, so the steps up to crossing V, hence the thesis' numbers, are those of a run that stops there.
+        """
+        own = self.resolved_duration(omega)
+        if self.averaging != "thesis":
+            return own
+        return max(own, self.exact_turns * 2.0 * math.pi / omega)
+
+    def resolved_max_step(self, omega: float) -> float:
+        """Max step (s): ``max_step``, else MATLAB's 0.1 x the averaging mode's own duration."""
+        return float(self.max_step) if self.max_step is not None else 0.1 * self.resolved_duration(omega)
 
 
 @dataclass
@@ -131,7 +158,7 @@ class Result:
     sinkage_avg: float  # m, mean depth of the lowest body point
     v_spread: float  # m/s, max - min of single-interval averages in the window
     power_spread: float  # W
-    v_drift: float  # m/s, exact mode: last window minus the one before
+    v_drift: float  # m/s, last window minus the one before; thesis mode: thesis window minus settled
     power_drift: float  # W
     n_markers: int  # upward v_z crossings found
     t_first: float  # s, window start

@@ -18,7 +18,11 @@ from dataclasses import dataclass, replace
 from rftcore.api.settings import Conditions, Result, SolverSettings
 from rftcore.api.simulation import simulate
 from rftcore.model.geometry import LENGTH_PARAMETERS, WheelGeometry
+from rftcore.model.status import Status
 from rftcore.model.units import N_PER_CM3
+
+#: Statuses whose averages are numbers to compare (the law must hold for a thesis window too).
+_COMPARABLE = (Status.OK, Status.TRANSIENT)
 
 
 @dataclass(frozen=True)
@@ -282,7 +286,8 @@ class SimilarPair:
 
     @property
     def ok(self) -> bool:
-        return self.base.status == 0 and self.twin.status == 0
+        """Both runs have averages to compare: settled (OK), or a thesis window kept with status TRANSIENT."""
+        return self.base.status in _COMPARABLE and self.twin.status in _COMPARABLE
 
     @property
     def predicted_v(self) -> float:  # eq. 2.14

@@ -13,8 +13,10 @@ from numba import njit
 
 from rftcore.kernels.integrator import integrate
 from rftcore.kernels.layout import (
+    M_T,
     MODE_THESIS,
     N_MARKER,
+    N_TIME_MARKS,
     O_AXLE_Z,
     O_N_MARKERS,
     O_N_RHS,
@@ -33,10 +35,16 @@ from rftcore.kernels.layout import (
     O_V_AVG,
     O_V_DRIFT,
     O_V_SPREAD,
+    OK,
+    S_RUN_T_END,
     S_STOP_AFTER,
+    S_T_END,
+    S_THESIS_T_END,
+    S_TRANSIENT_RTOL,
     TOO_FEW_CROSSINGS,
+    TRANSIENT,
 )
-from rftcore.kernels.steady import exact_average, thesis_average
+from rftcore.kernels.steady import exact_average, settled_average, thesis_average, thesis_check
 
 _NAN = math.nan
 _TOO_FEW_ROW = (TOO_FEW_CROSSINGS, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN)
@@ -81,7 +89,8 @@ def run_points(
     - ``start, stop`` : int, the range of points to run, 0 <= start <= stop <= n.
     - ``y0`` : float64[n, 5], initial states (v_x m/s, v_z m/s, x m, z m, E J).
     - ``solver_rows`` : float64[n, N_SOLVER], settings by the ``S_*`` columns of :mod:`rftcore.kernels.layout` (see
-      :func:`rftcore.kernels.integrator.integrate`); S_STOP_AFTER is replaced by ``last`` in thesis mode.
+      :func:`rftcore.kernels.integrator.integrate`; S_STOP_AFTER is not used: every point runs to the later of
+      S_T_END and S_RUN_T_END, and the thesis window's crossing V must lie before S_THESIS_T_END when that is > 0).
     - ``mode`` : int64[n], averaging mode, ``MODE_THESIS`` (eqs. 1.21-1.22) or ``MODE_EXACT``.
     - ``first, last`` : int64[n], 1-based lin markers u < v of the thesis window (A.1: 3 and 6).
     - ``periods`` : int64[n], exact mode: marker intervals per window.
@@ -111,9 +120,11 @@ def run_points(
         vb = body_offset[i + 1]
         lin = np.empty((marker_capacity, N_MARKER))
         ev = np.empty((marker_capacity, N_MARKER))
+        tm = np.empty((N_TIME_MARKS, N_MARKER))
         settings = solver_rows[i].copy()
-        if mode[i] == MODE_THESIS:
-            settings[S_STOP_AFTER] = last[i]
+        settings[S_STOP_AFTER] = 0
+        if settings[S_RUN_T_END] > settings[S_T_END]:
+            settings[S_T_END] = settings[S_RUN_T_END]
         code, n_lin, n_ev, _, n_steps, n_rhs, t_reached = integrate(
             y0[i],
             settings,
@@ -131,6 +142,7 @@ def run_points(
             coeffs[i],
             lin,
             ev,
+            tm,
             traj_t,
             traj_y,
         )
@@ -147,24 +159,45 @@ def run_points(
             row[O_STATUS] = code
             row[O_THESIS_STATUS] = code
             continue
-        # thesis window, unless the ring buffer has overwritten its first marker
+        # The settled average: periods of the markers where there are enough, else the last quarter of the run.
+        ex = exact_average(ev, n_ev, periods[i], steady_rtol[i], v_floor[i], p_floor[i])
+        if ex[0] == TOO_FEW_CROSSINGS:
+            ex = settled_average(tm, steady_rtol[i], v_floor[i], p_floor[i])
+        # The thesis window, unless the ring buffer has overwritten its first marker or its last one came after
+        # the thesis' own duration (S_THESIS_T_END: the run goes on past it only to check the window).
         th = thesis_average(lin, n_lin, first[i], last[i]) if n_lin - lin.shape[0] < first[i] else _TOO_FEW_ROW
-        row[O_THESIS_STATUS] = th[0]
-        if th[0] == 0:
+        t_thesis = solver_rows[i, S_THESIS_T_END]
+        if th[0] == OK and t_thesis > 0.0 and lin[(last[i] - 1) % lin.shape[0], M_T] > t_thesis:
+            th = _TOO_FEW_ROW
+        th_status = th[0]
+        if th_status == OK:
+            th_status = thesis_check(
+                th[1], th[2], ex[0], ex[1], ex[2], solver_rows[i, S_TRANSIENT_RTOL], v_floor[i], p_floor[i]
+            )
             row[O_THESIS_V] = th[1]
             row[O_THESIS_POWER] = th[2]
-        if mode[i] == MODE_THESIS:
+        row[O_THESIS_STATUS] = th_status
+        if mode[i] == MODE_THESIS and th[0] == OK:
+            # the thesis' numbers, with the status of their check against the settled motion
+            row[O_STATUS] = th_status
+            row[O_V_SPREAD] = th[7]
+            row[O_POWER_SPREAD] = th[8]
+            if ex[0] == OK:
+                row[O_V_DRIFT] = th[1] - ex[1]
+                row[O_POWER_DRIFT] = th[2] - ex[2]
+            if th_status != OK and th_status != TRANSIENT:
+                continue
             res = th
         else:
-            res = exact_average(ev, n_ev, periods[i], steady_rtol[i], v_floor[i], p_floor[i])
-        row[O_STATUS] = res[0]
-        # Diagnostics are kept for a failed periodicity check; the averages are not.
-        row[O_V_SPREAD] = res[7]
-        row[O_POWER_SPREAD] = res[8]
-        row[O_V_DRIFT] = res[9]
-        row[O_POWER_DRIFT] = res[10]
-        if res[0] != 0:
-            continue
+            res = ex
+            row[O_STATUS] = res[0]
+            # Diagnostics are kept for a failed check; the averages are not.
+            row[O_V_SPREAD] = res[7]
+            row[O_POWER_SPREAD] = res[8]
+            row[O_V_DRIFT] = res[9]
+            row[O_POWER_DRIFT] = res[10]
+            if res[0] != 0:
+                continue
         row[O_V_AVG] = res[1]
         row[O_POWER_AVG] = res[2]
         row[O_AXLE_Z] = res[3]
@@ -207,6 +240,7 @@ def run_trajectory(
     traj_y = np.empty((capacity, y0.shape[0]))
     lin = np.empty((marker_capacity, N_MARKER))
     ev = np.empty((marker_capacity, N_MARKER))
+    tm = np.empty((N_TIME_MARKS, N_MARKER))
     code, n_lin, n_ev, n_traj, _, _, _ = integrate(
         y0,
         solver_row,
@@ -224,6 +258,7 @@ def run_trajectory(
         coeffs,
         lin,
         ev,
+        tm,
         traj_t,
         traj_y,
     )

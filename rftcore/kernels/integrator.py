@@ -53,17 +53,21 @@ from rftcore.kernels.layout import (
     M_X,
     NON_FINITE,
     OK,
+    RUNAWAY,
     S_ATOL,
     S_MAX_STEP,
     S_MAX_STEPS,
+    S_MIN_PERIOD,
     S_REFINE,
     S_RTOL,
     S_STOP_AFTER,
     S_T_END,
+    S_V_LIMIT,
     S_Z_FLOOR,
     SANK,
     STEP_BUDGET,
     STEP_UNDERFLOW,
+    TIME_MARK_FRACTIONS,
 )
 
 # Dormand-Prince 5(4), as in MATLAB's ode45 (and SciPy's RK45): stage s (0-based) is evaluated at t + C[s] h on
@@ -326,34 +330,77 @@ def _advance(prev, t_out, vz, x, z, e, depth):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _record_crossing(prev, cur, t, h, s_frac, y, K, lin, n_lin, ev, n_ev, work):
+def _accepted(markers, n, t_marker, min_period):
+    """Whether a crossing at ``t_marker`` (s) is a period marker: not chatter.
+
+    ``min_period`` (s): 0 keeps every crossing, inf drops every one (a wheel with no rotational period); otherwise
+    the crossing is kept when it is the first or at least ``min_period`` after the last accepted one (of
+    ``markers``, n of them found).
+    """
+    if not min_period < math.inf:
+        return False
+    if n == 0:
+        return True
+    return t_marker - markers[(n - 1) % markers.shape[0], M_T] >= min_period
+
+
+@njit(cache=True, error_model="numpy")
+def _record_crossing(prev, cur, t, h, s_frac, y, K, lin, n_lin, ev, n_ev, work, min_period):
     """The period markers of the upward v_z crossing between stream states ``prev`` and ``cur``.
 
     Called only where prev v_z < 0 < cur v_z.  ``lin``: t, x, E and the integrals linearly interpolated between
     the two points (eqs. 1.17-1.20).  ``ev``: the root of v_z on the continuous extension of the step (t, h, y,
     K) between its fractions (prev_t - t) / h and ``s_frac``, with x and E from the extension there and the
     integrals interpolated linearly in time.  ``lin, ev`` : float64[n_max, N_MARKER], written;
-    ``work`` : float64[5], scratch.  Returns the new counts (n_lin, n_ev).
+    ``work`` : float64[5], scratch; ``min_period`` (s): a crossing closer than this to the last accepted marker
+    of its kind is contact chatter and not recorded (see :func:`_accepted`).  Returns the new counts (n_lin, n_ev).
     """
     dt = cur[0] - prev[0]
     w = -prev[1] / (cur[1] - prev[1])
-    n_lin = _record(
-        lin,
-        n_lin,
-        prev[0] + w * dt,
-        prev[2] + w * (cur[2] - prev[2]),
-        prev[4] + w * (cur[4] - prev[4]),
-        prev[6] + w * (cur[6] - prev[6]),
-        prev[7] + w * (cur[7] - prev[7]),
-    )
+    t_lin = prev[0] + w * dt
+    if _accepted(lin, n_lin, t_lin, min_period):
+        n_lin = _record(
+            lin,
+            n_lin,
+            t_lin,
+            prev[2] + w * (cur[2] - prev[2]),
+            prev[4] + w * (cur[4] - prev[4]),
+            prev[6] + w * (cur[6] - prev[6]),
+            prev[7] + w * (cur[7] - prev[7]),
+        )
     s_root = _vz_root(y, h, K, (prev[0] - t) / h, s_frac, prev[1], cur[1], work)
     interpolate(y, h, K, s_root, work)
     t_root = t + h * s_root
-    w = (t_root - prev[0]) / dt
-    n_ev = _record(
-        ev, n_ev, t_root, work[2], work[4], prev[6] + w * (cur[6] - prev[6]), prev[7] + w * (cur[7] - prev[7])
-    )
+    if _accepted(ev, n_ev, t_root, min_period):
+        w = (t_root - prev[0]) / dt
+        n_ev = _record(
+            ev, n_ev, t_root, work[2], work[4], prev[6] + w * (cur[6] - prev[6]), prev[7] + w * (cur[7] - prev[7])
+        )
     return n_lin, n_ev
+
+
+@njit(cache=True, error_model="numpy")
+def _record_time_marks(prev, cur, t_end, tm, j):
+    """Time markers (rows of ``tm``, float64[N_TIME_MARKS, N_MARKER]) passed between stream states ``prev`` and
+    ``cur``: t, x, E and the integrals linearly interpolated at TIME_MARK_FRACTIONS[j] * t_end.  Returns the next
+    row to fill."""
+    n_tm = tm.shape[0]
+    while j < n_tm and cur[0] >= TIME_MARK_FRACTIONS[j] * t_end:
+        t_mark = TIME_MARK_FRACTIONS[j] * t_end
+        dt = cur[0] - prev[0]
+        w = (t_mark - prev[0]) / dt if dt > 0.0 else 1.0
+        w = min(1.0, max(0.0, w))
+        _record(
+            tm,
+            j,
+            prev[0] + w * dt,
+            prev[2] + w * (cur[2] - prev[2]),
+            prev[4] + w * (cur[4] - prev[4]),
+            prev[6] + w * (cur[6] - prev[6]),
+            prev[7] + w * (cur[7] - prev[7]),
+        )
+        j += 1
+    return j
 
 
 @njit(cache=True, error_model="numpy")
@@ -374,6 +421,7 @@ def integrate(
     coeffs,
     lin,
     ev,
+    tm,
     traj_t,
     traj_y,
 ):
@@ -385,7 +433,8 @@ def integrate(
       (z = 0 on the sand surface, up positive) and the energy dissipated in the sand.
     - ``solver_row`` : float64[N_SOLVER], settings by the ``S_*`` columns of :mod:`rftcore.kernels.layout`: t_end (s),
       rtol, atol, max step (s, <= 0: 0.1 t_end), refine (output points per step), step budget, z floor (m, the
-      axle below it ends the run as SANK), stop after this many lin markers (0: never).
+      axle below it ends the run as SANK), stop after this many lin markers (0: never), the minimum period (s:
+      closer crossings are chatter, not markers), the runaway speed limit (m/s, 0: none).
     - ``body_x, body_z`` : float64[n_body], m, the body's vertices (for the depth of its lowest point).
     - ``seg_x, seg_z`` : float64[n_seg], m, each segment's midpoint.
     - ``seg_cos2b, seg_sin2b`` : float64[n_seg], cos and sin of twice each segment's rest attack angle beta0.
@@ -398,12 +447,14 @@ def integrate(
       (:meth:`rftcore.model.media.Medium.kernel_coefficients`).
     - ``lin, ev`` : float64[n_max, N_MARKER], written: ring buffers of the lin and ev period markers, rows
       (t s, x m, E J, int z dt m s, int depth dt m s) by the ``M_*`` columns; marker n goes in row n % n_max.
+    - ``tm`` : float64[N_TIME_MARKS, N_MARKER], written: the same columns at the fractions TIME_MARK_FRACTIONS of
+      t_end (NaN rows where the run stopped first).
     - ``traj_t`` : float64[n_cap], written: times (s) of the output points, up to n_cap (0 keeps none).
     - ``traj_y`` : float64[n_cap, 5], written: the states at those times.
 
     Returns (code, n_lin, n_ev, n_traj, n_steps, n_rhs, t_reached): a status code (``OK``, ``SANK``,
-    ``STEP_UNDERFLOW``, ``STEP_BUDGET``, ``NON_FINITE``), the markers found (may exceed n_max), the output points
-    stored, the steps attempted, the RHS evaluations and the time reached (s).
+    ``STEP_UNDERFLOW``, ``STEP_BUDGET``, ``NON_FINITE``, ``RUNAWAY``), the markers found (may exceed n_max), the
+    output points stored, the steps attempted, the RHS evaluations and the time reached (s).
     """
     t_end = solver_row[S_T_END]
     rtol = solver_row[S_RTOL]
@@ -412,6 +463,8 @@ def integrate(
     max_steps = int(solver_row[S_MAX_STEPS])
     z_floor = solver_row[S_Z_FLOOR]
     stop_after = int(solver_row[S_STOP_AFTER])
+    min_period = solver_row[S_MIN_PERIOD]
+    v_limit = solver_row[S_V_LIMIT]
     omega = params[0]
     hmax = solver_row[S_MAX_STEP]
     if hmax <= 0.0:
@@ -455,6 +508,8 @@ def integrate(
     prev = (t, y[1], y[2], y[3], y[4], _lowest_depth(t, y, body_x, body_z, omega), 0.0, 0.0)  # see _advance
     n_lin = 0
     n_ev = 0
+    tm[:, :] = math.nan
+    j_tm = 0
 
     absh = _initial_step(t, t_end, hmax, y, K[0], threshold, rtol, power)
     n_steps = 0
@@ -535,7 +590,9 @@ def integrate(
                 prev, t_out, yout[1], yout[2], yout[3], yout[4], _lowest_depth(t_out, yout, body_x, body_z, omega)
             )
             if prev[1] < 0.0 and cur[1] > 0.0:  # v_z crosses upwards: a period marker
-                n_lin, n_ev = _record_crossing(prev, cur, t, h, s_frac, y, K, lin, n_lin, ev, n_ev, work)
+                n_lin, n_ev = _record_crossing(prev, cur, t, h, s_frac, y, K, lin, n_lin, ev, n_ev, work, min_period)
+            if j_tm < tm.shape[0] and cur[0] >= TIME_MARK_FRACTIONS[j_tm] * t_end:
+                j_tm = _record_time_marks(prev, cur, t_end, tm, j_tm)
             if n_traj < traj_t.shape[0]:  # written here, not by a helper: see the cost rule above
                 traj_t[n_traj] = t_out
                 traj_y[n_traj, :] = yout
@@ -544,6 +601,8 @@ def integrate(
 
         if ynew[3] < z_floor:
             return SANK, n_lin, n_ev, n_traj, n_steps, n_rhs, tnew
+        if v_limit > 0.0 and math.sqrt(ynew[0] * ynew[0] + ynew[1] * ynew[1]) > v_limit:
+            return RUNAWAY, n_lin, n_ev, n_traj, n_steps, n_rhs, tnew
         if stop_after > 0 and n_lin >= stop_after:
             return OK, n_lin, n_ev, n_traj, n_steps, n_rhs, tnew
         if done:

@@ -26,7 +26,12 @@ S_REFINE = 4  # output points per step (MATLAB default 4)
 S_MAX_STEPS = 5  # budget of attempted steps
 S_Z_FLOOR = 6  # the axle below this height (m) ends the run as SANK
 S_STOP_AFTER = 7  # stop once this many lin markers are found (0: never)
-N_SOLVER = 8
+S_MIN_PERIOD = 8  # s, a crossing closer than this to the previous accepted one is chatter (0: keep all, inf: drop all)
+S_V_LIMIT = 9  # m/s, an axle speed above this ends the run as RUNAWAY (0: no limit)
+S_THESIS_T_END = 10  # s, the thesis window's markers must lie before this (0: no limit)
+S_TRANSIENT_RTOL = 11  # relative tolerance of the thesis window against the settled average (0: no check)
+S_RUN_T_END = 12  # s, batch.run_points integrates to this when it is later than S_T_END (thesis mode: its check)
+N_SOLVER = 13
 
 # Marker columns (rows of the lin / ev ring buffers, float64[n_max, N_MARKER]).
 M_T = 0  # s, time of the upward v_z crossing
@@ -35,6 +40,12 @@ M_E = 2  # J, energy dissipated up to there
 M_IZ = 3  # m s, integral of the axle height from t = 0
 M_IDEPTH = 4  # m s, integral of the depth of the lowest body point from t = 0
 N_MARKER = 5
+
+# Time markers: the same columns, recorded where the output stream passes these fractions of t_end (a float64[
+# N_TIME_MARKS, N_MARKER] array, NaN rows where the run stopped first).  The settled average compares the mean
+# over the last quarter of the run with the quarter before (rftcore.kernels.steady.settled_average).
+TIME_MARK_FRACTIONS = (0.5, 0.75, 1.0)
+N_TIME_MARKS = 3
 
 # Result row of batch.run_points, one per point (``out``, float64[n, N_OUT]; NaN where not defined).
 O_STATUS = 0  # status code (below)
@@ -46,7 +57,7 @@ O_T_FIRST = 5  # s, window start
 O_T_LAST = 6  # s, window end
 O_V_SPREAD = 7  # m/s, max - min of the single-interval speeds in the window
 O_POWER_SPREAD = 8  # W, the same for the power
-O_V_DRIFT = 9  # m/s, exact mode: last window minus the one before
+O_V_DRIFT = 9  # m/s, exact mode: last window minus the one before; thesis mode: thesis window minus settled
 O_POWER_DRIFT = 10  # W, the same for the power
 O_N_MARKERS = 11  # markers found (lin in thesis mode, ev in exact mode)
 O_N_STEPS = 12  # steps attempted
@@ -70,3 +81,5 @@ SANK = 3
 STEP_UNDERFLOW = 4
 STEP_BUDGET = 5
 NON_FINITE = 6
+TRANSIENT = 7
+RUNAWAY = 8

@@ -15,13 +15,28 @@ depth of the lowest body point over the same window.
 (t s, x m, E J, int z dt m s, int depth dt m s) by the ``M_*`` columns of
 :mod:`rftcore.kernels.layout`; ``n_markers`` is the number of markers found (it may exceed n_max, and then
 only the last n_max are still held).
+
+A third average needs no period: :func:`settled_average` takes the time markers at 1/2, 3/4 and 1 of the run
+and accepts the mean over the last quarter if it agrees with the quarter before (a fixed point, v_z -> 0, has
+no crossings to mark periods).  :func:`thesis_check` compares the thesis window with the settled average.
 """
 
 import math
 
 from numba import njit
 
-from rftcore.kernels.layout import M_E, M_IDEPTH, M_IZ, M_T, M_X, NO_STEADY_STATE, OK, TOO_FEW_CROSSINGS
+from rftcore.kernels.layout import (
+    M_E,
+    M_IDEPTH,
+    M_IZ,
+    M_T,
+    M_X,
+    NO_STEADY_STATE,
+    OK,
+    RUNAWAY,
+    TOO_FEW_CROSSINGS,
+    TRANSIENT,
+)
 
 
 @njit(cache=True, error_model="numpy")
@@ -99,3 +114,50 @@ def exact_average(markers, n_markers, periods, steady_rtol, v_floor, p_floor):
     if abs(v_drift) > steady_rtol * (abs(v) + v_floor) or abs(p_drift) > steady_rtol * (abs(p) + p_floor):
         status = NO_STEADY_STATE
     return status, v, p, axle_z, depth, t0, t1, v_hi - v_lo, p_hi - p_lo, v_drift, p_drift
+
+
+@njit(cache=True, error_model="numpy")
+def settled_average(tm, steady_rtol, v_floor, p_floor):
+    """The mean over the last quarter of the run, checked against the quarter before.
+
+    - ``tm`` : float64[N_TIME_MARKS, N_MARKER], the time markers at 1/2, 3/4 and 1 of t_end (M_* columns).
+    - ``steady_rtol``, ``v_floor`` (m/s), ``p_floor`` (W): the test of :func:`exact_average`.
+
+    Returns the tuple of :func:`exact_average` (spreads: |last - previous|).  Status ``OK`` when both quarters
+    agree; ``RUNAWAY`` when they do not and the wheel moves backwards ever faster (v_last < 0, v_drift < 0: RFT
+    forces do not grow with speed, so nothing stops it); otherwise ``NO_STEADY_STATE``; ``TOO_FEW_CROSSINGS``
+    (all NaN) when a time marker is missing.
+    """
+    nan = math.nan
+    for j in range(3):
+        if not math.isfinite(tm[j, M_T]):
+            return TOO_FEW_CROSSINGS, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan
+    v, p, axle_z, depth, t0, t1 = _window(tm, 1, 2)
+    v_prev, p_prev, _, _, _, _ = _window(tm, 0, 1)
+    v_drift = v - v_prev
+    p_drift = p - p_prev
+    status = OK
+    if abs(v_drift) > steady_rtol * (abs(v) + v_floor) or abs(p_drift) > steady_rtol * (abs(p) + p_floor):
+        status = NO_STEADY_STATE
+        if v < 0.0 and v_drift < 0.0:
+            status = RUNAWAY
+    return status, v, p, axle_z, depth, t0, t1, abs(v_drift), abs(p_drift), v_drift, p_drift
+
+
+@njit(cache=True, error_model="numpy")
+def thesis_check(v_thesis, p_thesis, settled_status, v_settled, p_settled, transient_rtol, v_floor, p_floor):
+    """Status of a thesis window (v_thesis m/s, p_thesis W) against the settled average of the same run.
+
+    ``settled_status`` is the settled average's status: not ``OK`` means the window cannot be confirmed and that
+    status is returned.  Otherwise ``TRANSIENT`` where |v_thesis - v_settled| > transient_rtol (|v_settled| +
+    v_floor) or the same for P (``transient_rtol`` <= 0: no check), else ``OK``.
+    """
+    if settled_status != OK:
+        return settled_status
+    if transient_rtol <= 0.0:
+        return OK
+    if abs(v_thesis - v_settled) > transient_rtol * (abs(v_settled) + v_floor):
+        return TRANSIENT
+    if abs(p_thesis - p_settled) > transient_rtol * (abs(p_settled) + p_floor):
+        return TRANSIENT
+    return OK

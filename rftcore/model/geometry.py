@@ -34,6 +34,10 @@ class WheelGeometry:
     outer_radius: float  # largest distance of the body from the axle
     outline: tuple = ()  # polylines (k, 2) of the body, for drawing
     parameters: dict = field(default_factory=dict)  # design parameters, SI
+    # Rotational symmetry order: the wheel looks the same after 2 pi / symmetry of turn (four-spoke and triangle:
+    # n_treads, superball: 4); 0: no rotational period (a round wheel); None: unknown.  It sets the shortest
+    # interval between period markers (docs/model.md, "Statuses and what ok means").
+    symmetry: int | None = None
 
     @property
     def n_segments(self) -> int:
@@ -61,6 +65,7 @@ class WheelGeometry:
             self.outer_radius * factor,
             tuple(p * factor for p in self.outline),
             params,
+            self.symmetry,
         )
 
 
@@ -114,6 +119,7 @@ def _treaded(design, tread_vertices, segments_per_bar, n_treads, characteristic_
         outer,
         tuple(outline),
         parameters,
+        n_treads,
     )
 
 
@@ -216,6 +222,7 @@ def superball(chi: float, radius: float, n_segments: int = 200, design: str = "s
         float(np.max(r)),
         (outline,),
         params,
+        0 if design == "cylinder" else 4,
     )
 
 
@@ -253,4 +260,5 @@ def open_rim_cylinder(radius: float, n_segments: int = 200) -> WheelGeometry:
         g.outer_radius,
         g.outline,
         {**g.parameters, "contact": "open rim"},
+        n_segments,  # no solid-wheel chatter: the rim polygon's own order, as a superball's crossings are kept
     )

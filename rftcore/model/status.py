@@ -16,6 +16,8 @@ class Status(IntEnum):
     STEP_UNDERFLOW = 4  # the step size fell to 16 eps(t), as in MATLAB's ode45
     STEP_BUDGET = 5  # more accepted + rejected steps than max_steps
     NON_FINITE = 6  # the state became NaN or infinite
+    TRANSIENT = 7  # the thesis window (crossings U..V) differs from the settled average by > transient_rtol
+    RUNAWAY = 8  # the wheel never settles: its speed passed the runaway limit or keeps growing backwards
 
     @property
     def description(self) -> str:
@@ -23,13 +25,15 @@ class Status(IntEnum):
 
 
 _DESCRIPTIONS = {
-    Status.OK: "ok",
-    Status.NO_STEADY_STATE: "no steady state: successive windows of periods disagree",
+    Status.OK: "ok: the averages are those of the settled motion (two successive windows agree within steady_rtol)",
+    Status.NO_STEADY_STATE: "no steady state: successive windows (of periods, or of quarters of the run) disagree",
     Status.TOO_FEW_CROSSINGS: "too few upward v_z crossings for the requested averaging",
     Status.SANK: "the wheel sank below the sink limit",
     Status.STEP_UNDERFLOW: "step-size underflow (step fell to 16 eps(t))",
     Status.STEP_BUDGET: "step budget exhausted (max_steps)",
     Status.NON_FINITE: "the state became non-finite",
+    Status.TRANSIENT: "thesis window inside the start-up transient: differs from the settled average (numbers kept)",
+    Status.RUNAWAY: "runaway: the axle speed passed the runaway limit or keeps growing backwards",
 }
 
 

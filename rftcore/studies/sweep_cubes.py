@@ -36,6 +36,7 @@ def solver_settings(solver_config: dict) -> SolverSettings:
         rtol=float(solver_config["rtol"]),
         atol=float(solver_config["atol"]),
         max_steps=int(solver_config["max_steps"]),
+        transient_rtol=float(solver_config["transient_flag"]),
     ).validate()
 
 
