@@ -22,6 +22,7 @@ STUDY_TARGET_FILES = [
     *rules.triangle_wheel.output,
     *rules.experiments.output,
     *rules.animations.output,
+    *rules.slip_curves.output,
 ]
 
 

@@ -132,3 +132,16 @@ scaling:                 # section 2.3 (docs/scaling.md)
   cylinder_rtol: 1.0e-05
   cylinder_atol: 1.0e-09
   cylinder_factors: [0.3781855249745158, 0.2, 0.125]
+
+slip_curves:             # wheel-terrain interaction (docs/interaction.md); not a thesis study
+  loads_N: [80.0, 130.0, 150.0, 190.0]       # Agarwal et al. 2019, J. Terramechanics
+  slip: {start: -0.5, stop: 0.9, step: 0.025}
+  omega: 1.0
+  phase_average: 8
+  contact_smoothing: 0.0
+  dynamic_slips: [-0.3, 0.0, 0.2, 0.4, 0.6, 0.8]
+  dynamic_contact_smoothing: 0.001
+  designs:
+    - {name: cylinder, design: cylinder, radius: 0.13, n_segments: 200, tread_width: 0.16}
+    - {name: four_spoke_160, design: four-spoke, bend_angle_deg: 160.0, length: 0.066, tread_width: 0.16}
+    - {name: superball_chi2, design: superball, chi: 2.0, radius: 0.13, n_segments: 200, tread_width: 0.16}

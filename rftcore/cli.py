@@ -1,5 +1,7 @@
 """Command line: ``rft simulate DESIGN [flags]`` (SI units; ``*-deg`` flags for angles),
-``rft animate DESIGN [flags] --output FILE.gif``, ``rft verify-archive FILE``, ``rft open-archive FILE``.
+``rft animate DESIGN [flags] --output FILE.gif``, ``rft forces DESIGN [flags] --sinkage H (--slip S | --vx V)
+--omega W``, ``rft slip-curve DESIGN [flags] --mass M --slips START:STOP:STEP [--dynamic]``,
+``rft verify-archive FILE``, ``rft open-archive FILE``.
 
 Bad input exits with code 2 and a one-line message naming the flag (the spelling given), before anything is
 simulated or written: output paths (``--trajectory``, ``animate --output``) are checked first, and a flag that
@@ -14,16 +16,22 @@ import copy
 import json
 import math
 import os
+import re
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from rftcore import __version__
+from rftcore.api import interaction
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import simulate
 from rftcore.model import geometry as geo
 from rftcore.model.media import GENERIC_SAND
+from rftcore.model.status import Status
 from rftcore.model.units import DEG
 from rftcore.output.archive import inspect_archive, open_archive, verify_archive
+from rftcore.output.files import write_table
 from rftcore.output.netcdf import write_netcdf
 from rftcore.studies import animations
 
@@ -82,6 +90,13 @@ _FLAG_OF = {
     "stride": "--stride",
     "dpi": "--dpi",
     "formats": "--mp4",
+    # rft forces, rft slip-curve
+    "sinkage": "--sinkage",
+    "vx": "--vx",
+    "slip": "--slip",
+    "slips": "--slips",
+    "vz": "--vz",
+    "phase_average": "--phase-average",
 }
 
 
@@ -127,6 +142,12 @@ def _crossings(text):
 
 def _add_run_arguments(sim):
     """The design, condition and solver flags shared by ``simulate`` and ``animate``."""
+    _add_design_arguments(sim)
+    _add_condition_and_solver_arguments(sim)
+
+
+def _add_design_arguments(sim):
+    """The design and its flags (``simulate``, ``animate``, ``forces``, ``slip-curve``)."""
     sim.add_argument("design", choices=geo.DESIGNS, help="wheel design")
     g = sim.add_argument_group("design (SI; each flag applies to the designs named)")
     angle = g.add_mutually_exclusive_group()
@@ -155,6 +176,9 @@ def _add_run_arguments(sim):
         default=None,
         help="segments per bar (four-spoke, triangle) or around the rim (superball, cylinder: a multiple of 4)",
     )
+
+
+def _add_condition_and_solver_arguments(sim):
     c = sim.add_argument_group("conditions (SI)")
     c.add_argument(
         "--tread-width",
@@ -216,6 +240,60 @@ def _add_run_arguments(sim):
     )
 
 
+def _slip_grid(text):
+    """START:STOP:STEP -> the slips from START to STOP (included) by STEP."""
+    try:
+        start, stop, step = (float(p) for p in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected START:STOP:STEP (e.g. -0.5:0.9:0.05)") from None
+    if not all(math.isfinite(x) for x in (start, stop, step)):
+        raise argparse.ArgumentTypeError(f"{text!r}: START, STOP and STEP must be finite")
+    if step == 0.0:
+        raise argparse.ArgumentTypeError(f"{text!r}: STEP must be non-zero")
+    n = math.floor((stop - start) / step + 1e-9) + 1
+    if n < 1 or n > 100_000:
+        raise argparse.ArgumentTypeError(f"{text!r}: STEP must lead from START to STOP in at most 100000 points")
+    return [round(start + i * step, 12) for i in range(n)]
+
+
+def _add_interaction_arguments(p):
+    """The design and medium flags of ``forces`` and ``slip-curve`` (those of ``simulate``, where they apply)."""
+    _add_design_arguments(p)
+    c = p.add_argument_group("wheel and sand (SI)")
+    c.add_argument(
+        "--tread-width",
+        "--width",
+        dest="tread_width",
+        action=_Spelled,
+        type=float,
+        required=True,
+        help="tread width D into the plane, m",
+    )
+    c.add_argument("--gravity", type=float, default=9.81, help="m/s^2 (default 9.81)")
+    c.add_argument(
+        "--zeta-hat",
+        type=float,
+        default=GENERIC_SAND.zeta_hat,
+        help="sand factor zeta_hat of eq. 2.9 (default 2.576/9.81)",
+    )
+    c.add_argument(
+        "--phase-average",
+        type=int,
+        default=1,
+        help="average over N phases of one tread period (one rim edge for a round wheel; default 1)",
+    )
+    c.add_argument(
+        "--contact-smoothing",
+        type=float,
+        default=None,
+        help=f"superball, cylinder: width of the n.v ramp of the solid-wheel rule, m/s (default "
+        f"{SOLID_CONTACT_SMOOTHING:g}, as rft simulate; 0 is the thesis' step rule)",
+    )
+    c.add_argument(
+        "--direction-smoothing", type=float, default=0.0, help="force direction regularisation, m/s (default 0)"
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="rft", description="Resistive Force Theory wheel simulations (Slonaker 2015).")
     parser.add_argument("--version", action="version", version=f"rft (rftcore) {__version__}")
@@ -254,6 +332,52 @@ def build_parser() -> argparse.ArgumentParser:
     )
     a.add_argument("--dpi", type=float, default=80.0, help="resolution of the 6.4 x 4 in frames (default 80)")
     a.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+    frc = sub.add_parser(
+        "forces",
+        help="quasi-static loads from the sand on a wheel held at one state (sinkage, velocity, rotation)",
+        description="The RFT loads at a prescribed state (docs/interaction.md): fx (N, + toward +x), fz (N, + up), "
+        "torque (N m, the drive torque: power = torque omega) and the segments in contact.",
+    )
+    _add_interaction_arguments(frc)
+    st = frc.add_argument_group("state (SI)")
+    st.add_argument("--sinkage", type=float, required=True, help="depth h of the lowest point, m (axle at R_out - h)")
+    v = st.add_mutually_exclusive_group(required=True)
+    v.add_argument("--slip", type=float, help="slip s = 1 - vx / (omega R_out) (needs --omega > 0)")
+    v.add_argument("--vx", type=float, help="horizontal axle velocity, m/s")
+    st.add_argument(
+        "--omega", type=float, required=True, help="rotation rate (clockwise), rad/s, >= 0 (0: translation)"
+    )
+    st.add_argument("--vz", type=float, default=0.0, help="vertical axle velocity, m/s, + up (default 0)")
+    st.add_argument("--phase-deg", type=float, default=0.0, help="rotation phase, deg, clockwise (default 0)")
+    frc.add_argument("--json", action="store_true", help="print {fx, fz, torque, n_contact} as JSON (SI)")
+    slc = sub.add_parser(
+        "slip-curve",
+        help="drawbar pull, sinkage, torque and efficiency against slip: quasi-static, optionally dynamic",
+        description="At each slip of the grid the sinkage at which fz carries (m - spring mass) g, and the loads "
+        "there (docs/interaction.md); with --dynamic also free-wheel simulations under those drawbar pulls.",
+    )
+    _add_interaction_arguments(slc)
+    # A grid such as -0.5:0.9:0.05 is a value, not a flag (argparse's own test knows only plain negative numbers;
+    # --slips=-0.5:0.9:0.05 works either way).
+    slc._negative_number_matcher = re.compile(r"^-\d+$|^-\d*\.\d+$|^-[\d.]+(?:[eE][-+]?\d+)?:")
+    sc = slc.add_argument_group("load and slips (SI)")
+    sc.add_argument("--mass", type=float, required=True, help="wheel mass m, kg")
+    sc.add_argument("--spring-mass", type=float, default=0.0, help="rig spring lift as mass, kg (default 0)")
+    sc.add_argument("--omega", type=float, default=1.0, help="rotation rate (clockwise), rad/s, > 0 (default 1)")
+    sc.add_argument("--vz", type=float, default=0.0, help="vertical axle velocity, m/s (quasi-static; default 0)")
+    sc.add_argument(
+        "--slips", type=_slip_grid, required=True, metavar="START:STOP:STEP", help="slip grid, stop included"
+    )
+    sc.add_argument(
+        "--dynamic",
+        action="store_true",
+        help="also simulate the free wheel (exact averaging) under each quasi-static drawbar pull and report its "
+        "steady slip, sinkage and torque (a round wheel needs a ramp of about --contact-smoothing 0.01 to settle)",
+    )
+    sc.add_argument("--threads", type=int, default=1, help="threads for --dynamic (default 1)")
+    so = slc.add_mutually_exclusive_group()
+    so.add_argument("--json", action="store_true", help="print the curves as JSON (NaN as null)")
+    so.add_argument("--csv", metavar="FILE.csv", help="write the curves as CSV (a .csv file in an existing folder)")
     ver = sub.add_parser("verify-archive", help="check a results archive: checksums, manifest, NetCDF files open")
     ver.add_argument("archive", metavar="FILE", help="a .tar.gz written by rftcore.output.archive.write_archive")
     opn = sub.add_parser(
@@ -494,6 +618,147 @@ def _animate(sub, args) -> int:
     return 0 if info.status == 0 else 1
 
 
+def _interaction_inputs(sub, args):
+    """Geometry and the keyword arguments shared by the interaction API calls (exit 2 naming the flag)."""
+    _check_design_flags(sub, args)
+    _check_angles(sub, argparse.Namespace(bend_angle_deg=args.bend_angle_deg, omega=None, omega_deg_per_s=None))
+    given = {
+        "bend_angle": "--bend-angle" if args.bend_angle is not None else "--bend-angle-deg",
+        "width": _spelling(args, "triangle_width", "--triangle-width"),
+    }
+    try:
+        geometry = _geometry(sub, args)
+    except ValueError as exc:
+        _flag_error(sub, exc, given)
+    smoothing = args.contact_smoothing
+    if smoothing is None:
+        smoothing = SOLID_CONTACT_SMOOTHING if args.design in SOLID else 0.0
+    try:
+        medium = GENERIC_SAND.with_zeta_hat(args.zeta_hat)
+    except ValueError as exc:
+        _flag_error(sub, exc)
+    return geometry, dict(
+        width=args.tread_width,
+        medium=medium,
+        gravity=args.gravity,
+        contact_smoothing=smoothing,
+        direction_smoothing=args.direction_smoothing,
+        phase_average=args.phase_average,
+    )
+
+
+def _check_omega(sub, omega, low_open, slip_given):
+    if not (math.isfinite(omega) and (omega > 0.0 if low_open else omega >= 0.0)):
+        rng = "> 0" if low_open else ">= 0 (0: pure translation)"
+        sub.error(f"--omega = {omega:g} rad/s: must be a finite number {rng} rad/s (clockwise)")
+    if slip_given and omega == 0.0:
+        sub.error("--slip: needs --omega > 0 (slip = 1 - vx / (omega R_out)); give --vx for pure translation")
+
+
+def _forces(sub, args) -> int:
+    geometry, kwargs = _interaction_inputs(sub, args)
+    _check_omega(sub, args.omega, False, args.slip is not None)
+    if not math.isfinite(args.phase_deg):
+        sub.error(f"--phase-deg = {args.phase_deg:g} deg: must be a finite angle")
+    given = {"width": _spelling(args, "tread_width", "--tread-width")}
+    try:
+        r = interaction.loads(
+            geometry,
+            args.sinkage,
+            args.vx,
+            slip=args.slip,
+            vz=args.vz,
+            omega=args.omega,
+            phase=args.phase_deg * DEG,
+            **kwargs,
+        )
+    except ValueError as exc:
+        _flag_error(sub, exc, given)
+    out = {k: float(r[k]) for k in ("fx", "fz", "torque", "n_contact")}
+    if args.phase_average == 1:
+        out["n_contact"] = int(out["n_contact"])
+    if args.json:
+        print(json.dumps({k: _finite_or_none(v) for k, v in out.items()}, allow_nan=False))
+    else:
+        print(f"fx          {out['fx']:.6g} N (+ toward +x)")
+        print(f"fz          {out['fz']:.6g} N (+ up)")
+        print(f"torque      {out['torque']:.6g} N m (drive torque: power = torque omega)")
+        print(f"n_contact   {out['n_contact']:.6g} of {geometry.n_segments} segments")
+    return 0
+
+
+CURVE_COLUMNS = ("slip", "vx", "sinkage", "drawbar_pull", "torque", "power", "efficiency", "status")
+
+
+def _slip_curve(sub, args) -> int:
+    if args.csv is not None:  # before anything runs
+        _check_output_path(sub, "--csv", args.csv, ".csv")
+    geometry, kwargs = _interaction_inputs(sub, args)
+    _check_omega(sub, args.omega, True, False)
+    if not (isinstance(args.threads, int) and args.threads >= 1):
+        sub.error(f"--threads = {args.threads}: must be an integer >= 1")
+    given = {"width": _spelling(args, "tread_width", "--tread-width")}
+    try:
+        qs = interaction.slip_curve(
+            geometry, args.slips, args.mass, omega=args.omega, vz=args.vz, spring_mass=args.spring_mass, **kwargs
+        )
+    except ValueError as exc:
+        _flag_error(sub, exc, given)
+    qs = {k: qs[k] for k in CURVE_COLUMNS}
+    qs["status"] = [interaction.EquilibriumStatus(int(c)).name.lower() for c in qs["status"]]
+    curves = {"quasi_static": qs}
+    if args.dynamic:
+        ok = np.isfinite(qs["drawbar_pull"])
+        solver = SolverSettings(
+            averaging="exact",
+            contact_smoothing=kwargs["contact_smoothing"],
+            direction_smoothing=kwargs["direction_smoothing"],
+        )
+        dyn = interaction.dynamic_slip_curve(
+            geometry,
+            qs["drawbar_pull"][ok],
+            args.mass,
+            omega=args.omega,
+            width=kwargs["width"],
+            spring_mass=args.spring_mass,
+            medium=kwargs["medium"],
+            gravity=kwargs["gravity"],
+            solver=solver,
+            threads=args.threads,
+        )
+        dyn = {k: dyn[k] for k in CURVE_COLUMNS}
+        dyn["status"] = [Status(int(c)).name.lower() for c in dyn["status"]]
+        curves["dynamic"] = dyn
+    all_ok = all(s == "ok" for c in curves.values() for s in c["status"])
+    if args.json:
+        doc = {
+            name: {k: [v if isinstance(v, str) else _finite_or_none(float(v)) for v in c[k]] for k in CURVE_COLUMNS}
+            for name, c in curves.items()
+        }
+        print(json.dumps(doc, allow_nan=False))
+        return 0 if all_ok else 1
+    rows = [
+        {"method": name, **{k: (c[k][i] if k == "status" else float(c[k][i])) for k in CURVE_COLUMNS}}
+        for name, c in curves.items()
+        for i in range(len(c["slip"]))
+    ]
+    if args.csv is not None:
+        try:
+            write_table(rows, csv_path=args.csv)
+        except OSError as exc:
+            print(f"{sub.prog}: error: --csv: could not write {args.csv!r}: {exc}", file=sys.stderr)
+            return 1
+        print(f"wrote {args.csv}: {len(rows)} rows ({', '.join(curves)})")
+        return 0 if all_ok else 1
+    units = {"vx": "m/s", "sinkage": "m", "drawbar_pull": "N", "torque": "N m", "power": "W"}
+    head = [f"{k} ({units[k]})" if k in units else k for k in CURVE_COLUMNS]
+    print("method        " + "  ".join(f"{h:>14}" for h in head))
+    for row in rows:
+        cells = [f"{row[k]:>14}" if k == "status" else f"{row[k]:>14.6g}" for k in CURVE_COLUMNS]
+        print(f"{row['method']:<14}" + "  ".join(cells))
+    return 0 if all_ok else 1
+
+
 def _verify_archive(args) -> int:
     problems, files = inspect_archive(args.archive)
     if problems:
@@ -557,6 +822,10 @@ def _run(sub, args) -> int:
         return _simulate(sub, args)
     if args.command == "animate":
         return _animate(sub, args)
+    if args.command == "forces":
+        return _forces(sub, args)
+    if args.command == "slip-curve":
+        return _slip_curve(sub, args)
     if args.command == "verify-archive":
         return _verify_archive(args)
     return _open_archive(args)

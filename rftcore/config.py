@@ -199,6 +199,7 @@ def _grid_problems(value, path, problems):
 
 GRID_KEYS = {
     "bend_angle_deg",
+    "slip",
     "omega",
     "length",
     "mass",

@@ -1,7 +1,8 @@
 """Bad command lines: every ``rft`` subcommand exits with code 2 and one message line naming the flag.
 
-A table of bad flags for ``simulate`` (every design), ``animate``, ``verify-archive``, ``open-archive`` and
-the top-level parser; none repeats a case of ``test_cli.py``, ``test_animate.py`` or ``test_archive.py``.
+A table of bad flags for ``simulate`` (every design), ``animate``, ``forces``, ``slip-curve``, ``verify-archive``,
+``open-archive`` and the top-level parser; none repeats a case of ``test_cli.py``, ``test_animate.py`` or
+``test_archive.py``.
 A flag counts as named only as a whole word: ``--omega`` does not name ``--omega-deg-per-s``.
 Nothing is simulated or written: every case fails while the flags are checked.
 """
@@ -63,6 +64,8 @@ ANIMATE = [
     "--duration",
     "0.6",
 ]
+FORCES = ["forces", "cylinder", "--radius", "0.13", "--width", "0.16", "--sinkage", "0.01", "--omega", "1"]
+SLIP_CURVE = ["slip-curve", "cylinder", "--radius", "0.13", "--width", "0.16", "--mass", "13"]
 
 CASES = [
     # simulate, four-spoke: design, conditions, solver
@@ -179,6 +182,32 @@ CASES = [
     ("animate", ANIMATE + ["--output", "/nonexistent/dir/ball.gif"], "--output"),
     ("animate", ANIMATE + ["--output", "ball.png"], "--output"),
     ("animate", ANIMATE + ["--length", "0.1"], "--length"),
+    # forces, slip-curve (issue 16)
+    ("forces", FORCES + ["--slip", "0.2", "--sinkage", "nan"], "--sinkage"),
+    ("forces", FORCES + ["--slip", "0.2", "--width", "-0.1"], "--width"),
+    ("forces", FORCES + ["--slip", "0.2", "--tread-width", "0"], "--tread-width"),
+    ("forces", FORCES + ["--vx", "nan"], "--vx"),
+    ("forces", FORCES + ["--slip", "inf"], "--slip"),
+    ("forces", FORCES + ["--slip", "0.2", "--omega", "0"], "--slip"),
+    ("forces", FORCES + ["--vx", "0.1", "--omega", "-1"], "--omega"),
+    ("forces", FORCES + ["--vx", "0.1", "--vz", "nan"], "--vz"),
+    ("forces", FORCES + ["--vx", "0.1", "--phase-deg", "inf"], "--phase-deg"),
+    ("forces", FORCES + ["--vx", "0.1", "--phase-average", "0"], "--phase-average"),
+    ("forces", FORCES + ["--vx", "0.1", "--gravity", "0"], "--gravity"),
+    ("forces", FORCES + ["--vx", "0.1", "--zeta-hat", "-1"], "--zeta-hat"),
+    ("forces", FORCES + ["--vx", "0.1", "--segments", "10"], "--segments"),
+    ("forces", FORCES + ["--vx", "0.1", "--chi", "2"], "--chi"),
+    ("forces", ["forces", "wheel", "--width", "0.1", "--sinkage", "0", "--vx", "0", "--omega", "1"], "design"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0"], "--slips"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:nan:0.1"], "--slips"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0.9:0:0.1"], "--slips"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:1"], "--slips"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--mass", "nan"], "--mass"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--width", "-1"], "--width"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--omega", "0"], "--omega"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--spring-mass", "20"], "--spring-mass"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--csv", "out.txt"], "--csv"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--csv", "a.csv", "--json"], "--json"),
     # archives
     ("verify-archive", ["verify-archive", "a.tar.gz", "b.tar.gz"], "b.tar.gz"),
     ("verify-archive", ["verify-archive", "--fast", "a.tar.gz"], "--fast"),
@@ -203,7 +232,8 @@ def _id(case):
 def test_every_subcommand_has_cases():
     parser = build_parser()
     commands = set(parser._subparsers._group_actions[0].choices)
-    assert commands == {"simulate", "animate", "verify-archive", "open-archive"}, "new subcommand: add its bad flags"
+    expected = {"simulate", "animate", "forces", "slip-curve", "verify-archive", "open-archive"}
+    assert commands == expected, "new subcommand: add its bad flags"
     assert {_fields(c)[0] for c in CASES} == commands | {"rft"}
     assert len(CASES) >= 60
 

@@ -201,6 +201,22 @@ def sections(config: dict) -> list[tuple]:
         ),
         ("animations", "Animations (A.1, A.3)", "The thesis' two animated cases.", [], []),
     ]
+    sc = c.get("slip_curves", {})
+    if sc:
+        loads = ", ".join(f"{w:g}" for w in sc["loads_N"])
+        out.append(
+            (
+                "slip_curves",
+                "Wheel-terrain interaction: slip curves (beyond the thesis)",
+                f"Quasi-static drawbar pull, sinkage and torque against slip {_span(sc['slip'])} at the sinkage that "
+                f"carries each load ({loads} N), free-wheel runs overlaid; see `docs/interaction.md`.",
+                [
+                    (f"{d['name']}_slip_curves", f"{d['name']}: {d['design']}, tread width {d['tread_width']:g} m.")
+                    for d in sc["designs"]
+                ],
+                [],
+            )
+        )
     return out
 
 

@@ -36,6 +36,7 @@ STUDIES = (
     "triangle_wheel",
     "experiments",
     "animations",
+    "slip_curves",
     "report",
     "archive",
 )

@@ -152,3 +152,22 @@ rule animations:
         "results/logs/animations.log",
     run:
         run_study("animations", input, output, threads, log)
+
+
+rule slip_curves:
+    """Wheel-terrain interaction: drawbar pull, torque and sinkage against slip, with free-wheel runs overlaid."""
+    input:
+        rules.warm_numba_cache.output,
+    output:
+        study_outputs("slip_curves"),
+    params:
+        section=lambda w: section_params("slip_curves"),
+        medium=config["medium"],
+        gravity=config["gravity"],
+        version=ENGINE_VERSION,
+        git=GIT_REVISION,
+    threads: workflow.cores
+    log:
+        "results/logs/slip_curves.log",
+    run:
+        run_study("slip_curves", input, output, threads, log)

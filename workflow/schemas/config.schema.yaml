@@ -383,6 +383,85 @@ properties:
         maximum: 600
         default: 80.0
         description: resolution of the frames.
+  slip_curves:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      Wheel-terrain interaction (docs/interaction.md): quasi-static slip curves (drawbar pull, torque, sinkage and
+      tractive efficiency against slip at the sinkage that carries the load) for each design and load, with
+      free-wheel runs at some slips overlaid.
+    properties:
+      loads_N:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        description: vertical loads carried by the sand, N (default 80, 130, 150, 190 N, Agarwal et al. 2019).
+        default: [80.0, 130.0, 150.0, 190.0]
+      slip:
+        type: object
+        additionalProperties: false
+        required: [start, stop, step]
+        description: the slips, {start, stop, step} (1 - v_x / (omega R_out); negative is braking).
+        default: {start: -0.5, stop: 0.9, step: 0.025}
+        properties:
+          start: {type: number, minimum: -10, maximum: 1, default: -0.5, description: first slip}
+          stop: {type: number, minimum: -10, maximum: 1, default: 0.9, description: last slip (inclusive)}
+          step: {type: number, exclusiveMinimum: 0, default: 0.025, description: spacing}
+      omega:
+        $ref: "#/$defs/positive_number"
+        description: rotation rate, rad/s, > 0 (quasi-static loads do not depend on it; it sets the power's scale).
+        default: 1.0
+      phase_average:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        description: rotation phases averaged over one tread period (1 = the wheel as drawn).
+        default: 8
+      contact_smoothing:
+        type: number
+        minimum: 0
+        description: solid-wheel contact ramp of the quasi-static curves, m/s (0 = the thesis' step rule).
+        default: 0.0
+      dynamic_slips:
+        type: array
+        items: {type: number, minimum: -1, maximum: 1}
+        description: >
+          slips at which a free-wheel run is started under the quasi-static drawbar pull ([] for none); the
+          steady slip, sinkage and torque it reaches are overlaid on the curves.
+        default: [-0.3, 0.0, 0.2, 0.4, 0.6, 0.8]
+      dynamic_contact_smoothing:
+        type: number
+        exclusiveMinimum: 0
+        description: >
+          contact ramp, m/s, of the free-wheel runs and of the quasi-static curve they are compared with (a smooth
+          wheel under the step rule never settles: docs/interaction.md).
+        default: 0.001
+      designs:
+        type: array
+        minItems: 1
+        description: the wheels, each with a name (used in file names) and its design's parameters (SI, *_deg).
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, design, tread_width]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_]+$"}
+            design: {enum: [cylinder, superball, four-spoke, triangle]}
+            radius: {$ref: "#/$defs/positive_number"}
+            chi: {$ref: "#/$defs/positive_number"}
+            n_segments: {type: integer, minimum: 8}
+            bend_angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 360}
+            length: {$ref: "#/$defs/positive_number"}
+            segments_per_bar: {type: integer, minimum: 1}
+            height: {$ref: "#/$defs/positive_number"}
+            vertex_depth: {$ref: "#/$defs/positive_number"}
+            triangle_width: {type: number}
+            tread_width: {$ref: "#/$defs/positive_number"}
+        default:
+          - {name: cylinder, design: cylinder, radius: 0.13, n_segments: 200, tread_width: 0.16}
+          - {name: four_spoke_160, design: four-spoke, bend_angle_deg: 160.0, length: 0.066, tread_width: 0.16}
+          - {name: superball_chi2, design: superball, chi: 2.0, radius: 0.13, n_segments: 200, tread_width: 0.16}
   scaling:
     type: object
     additionalProperties: false
