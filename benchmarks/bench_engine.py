@@ -93,7 +93,9 @@ def average_lean(geometry, conditions, duration):
 def main():
     geometry = four_spoke(150 * DEG, 0.1)
     conditions = Conditions(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)
-    solver = SolverSettings(duration=DURATION)
+    # Thesis mode integrates on to the exact duration to check its window against the settled motion
+    # (docs/model.md); here both sides integrate the same 25 s of A.1: exact_turns = 25 s of turns.
+    solver = SolverSettings(duration=DURATION, exact_turns=DURATION * conditions.omega / (2 * math.pi))
     args = pack([geometry], [conditions], solver)
     out = np.empty((1, layout.N_OUT))
     batch.run_points(0, 1, out=out, **args)  # compile / load cache

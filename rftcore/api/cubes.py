@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from rftcore.api.settings import Conditions, SolverSettings
-from rftcore.api.simulation import sweep
+from rftcore.api.simulation import FIELD_ATTRS, sweep
 from rftcore.model.geometry import four_spoke, superball, triangle_wheel
 from rftcore.model.media import MEDIA
 from rftcore.model.status import Status, flag_meanings
@@ -41,29 +41,7 @@ DESIGN_DIMENSIONS = {
     "superball": ("radius", "mass", "chi", "omega"),
     "triangle": ("height", "mass", "vertex_depth_fraction", "omega"),
 }
-# Stored variables: name -> (units, long_name)
-VARIABLES = {
-    "v_avg": ("m s-1", "mean forward axle speed"),
-    "power_avg": ("W", "mean power dissipated (omega x torque)"),
-    "status": ("1", "simulation status"),
-    "n_markers": ("1", "upward v_z crossings found (period markers)"),
-    "sinkage_avg": ("m", "mean depth of the lowest body point below the surface"),
-    "axle_height_avg": ("m", "mean axle height above the surface"),
-    "slip": ("1", "slip 1 - v_avg / (omega R_outer)"),
-    "cost_of_transport": ("1", "cost of transport P / (m g v)"),
-    "v_spread": ("m s-1", "max - min of single-interval mean speeds in the window"),
-    "power_spread": ("W", "max - min of single-interval mean powers in the window"),
-    "v_drift": ("m s-1", "last window minus the window before (thesis mode: thesis window minus settled)"),
-    "power_drift": ("W", "last window minus the window before (thesis mode: thesis window minus settled)"),
-    "t_first": ("s", "averaging window start"),
-    "t_last": ("s", "averaging window end"),
-    "n_steps": ("1", "integrator steps"),
-    "n_rhs": ("1", "right-hand-side evaluations"),
-    "t_reached": ("s", "simulated time reached"),
-    "thesis_status": ("1", "status of the thesis window (crossings U..V, eqs. 1.21-1.22)"),
-    "thesis_v_avg": ("m s-1", "mean forward axle speed between crossings U and V (thesis, eq. 1.21)"),
-    "thesis_power_avg": ("W", "mean power between crossings U and V (thesis, eq. 1.22)"),
-}
+VARIABLES = FIELD_ATTRS  # stored variables: name -> (units, long_name), stated once in api.simulation
 _INT_VARIABLES = {"status", "thesis_status", "n_markers", "n_steps", "n_rhs"}
 
 
