@@ -254,8 +254,10 @@ def test_driver_writes_every_output(tmp_path):
     exact = rows[("thesis", round(EXACT_SCALE_A, 6), "power_avg")]
     assert 5e-5 < p["scaling_rel_error"] < 1e-4 and abs(exact["scaling_rel_error"]) < 5e-6
     assert abs(rows[("tight", round(EXACT_SCALE_A, 6), "power_avg")]["scaling_rel_error"]) < 1e-6
-    comparable = ("ok", "transient")  # thesis-tolerance windows may lie in the start-up transient: kept, flagged
-    assert all(r["status_base"] in comparable and r["status_twin"] in comparable for r in out["collapse"])
+    # a wheel and its twin share their fate (the law maps one run onto the other); at tight tolerance both settle,
+    # while a thesis-tolerance window may lie in the start-up transient or this short run may not settle
+    assert all(r["status_base"] == r["status_twin"] for r in out["collapse"])
+    assert all(r["status_base"] == "ok" for r in out["collapse"] if r["tolerance"] == "tight")
     assert table_2_3()["earth"][1].drawbar == pytest.approx(10.576)  # the engine check's inputs are untouched
 
 
