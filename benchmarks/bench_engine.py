@@ -108,7 +108,8 @@ def main():
         t_lean = min(t_lean, t)
         t_kernel = min(t_kernel, best_of(lambda: batch.run_points(0, 1, out=out, **args), 10)[0])
         t_api = min(t_api, best_of(lambda: sweep(geometry, conditions, solver), 3)[0])
-    v_ours, p_ours, n_rhs = out[0, layout.O_V_AVG], out[0, layout.O_POWER_AVG], out[0, layout.O_N_RHS]
+    # the thesis window (crossings 3..6); its settled check needs more than these 25 s, so v_avg itself is NaN
+    v_ours, p_ours, n_rhs = out[0, layout.O_THESIS_V], out[0, layout.O_THESIS_POWER], out[0, layout.O_N_RHS]
     # SciPy integrates the whole duration; rftcore stops after the 6th crossing: compare per RHS call too
     print(
         f"rftcore   v = {v_ours:.6f} m/s  P = {p_ours:.5f} W  {t_kernel * 1e3:8.2f} ms kernel, "
