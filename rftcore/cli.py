@@ -477,26 +477,36 @@ def _check_output_path(sub, flag, path, suffix):
         sub.error(f"{where}: folder {str(folder)!r} is not writable")
 
 
-def _inputs(sub, args):
-    """Geometry, conditions and solver settings from the shared flags (exit 2 naming the flag)."""
-    _check_design_flags(sub, args)
-    _check_angles(sub, args)
-    # fields with two spellings: name the flag that was given
+def _flagged_geometry(sub, args):
+    """The design's geometry from its flags; a bad value exits 2 naming the flag as the user spelled it."""
     given = {
         "bend_angle": "--bend-angle" if args.bend_angle is not None else "--bend-angle-deg",
         "width": _spelling(args, "triangle_width", "--triangle-width"),
     }
     try:
-        geometry = _geometry(sub, args)
+        return _geometry(sub, args)
     except ValueError as exc:
         _flag_error(sub, exc, given)
+
+
+def _contact_smoothing(args) -> float:
+    """--contact-smoothing, or its default: the regularised rule for solid designs, the thesis' step otherwise."""
+    if args.contact_smoothing is not None:
+        return args.contact_smoothing
+    return SOLID_CONTACT_SMOOTHING if args.design in SOLID else 0.0
+
+
+def _inputs(sub, args):
+    """Geometry, conditions and solver settings from the shared flags (exit 2 naming the flag)."""
+    _check_design_flags(sub, args)
+    _check_angles(sub, args)
+    # fields with two spellings: name the flag that was given
+    geometry = _flagged_geometry(sub, args)
     given = {
         "omega": "--omega" if args.omega is not None else "--omega-deg-per-s",
         "width": _spelling(args, "tread_width", "--tread-width"),
     }
-    smoothing = args.contact_smoothing
-    if smoothing is None:
-        smoothing = SOLID_CONTACT_SMOOTHING if args.design in SOLID else 0.0
+    smoothing = _contact_smoothing(args)
     try:
         omega = args.omega if args.omega is not None else args.omega_deg_per_s * DEG
         conditions = Conditions(
@@ -622,17 +632,8 @@ def _interaction_inputs(sub, args):
     """Geometry and the keyword arguments shared by the interaction API calls (exit 2 naming the flag)."""
     _check_design_flags(sub, args)
     _check_angles(sub, argparse.Namespace(bend_angle_deg=args.bend_angle_deg, omega=None, omega_deg_per_s=None))
-    given = {
-        "bend_angle": "--bend-angle" if args.bend_angle is not None else "--bend-angle-deg",
-        "width": _spelling(args, "triangle_width", "--triangle-width"),
-    }
-    try:
-        geometry = _geometry(sub, args)
-    except ValueError as exc:
-        _flag_error(sub, exc, given)
-    smoothing = args.contact_smoothing
-    if smoothing is None:
-        smoothing = SOLID_CONTACT_SMOOTHING if args.design in SOLID else 0.0
+    geometry = _flagged_geometry(sub, args)
+    smoothing = _contact_smoothing(args)
     try:
         medium = GENERIC_SAND.with_zeta_hat(args.zeta_hat)
     except ValueError as exc:

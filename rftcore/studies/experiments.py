@@ -180,21 +180,7 @@ def metrics_markdown(rows, collapse: dict, fits: dict, model_collapse: dict, tre
         "P within",
         "P meas. below",
     ]
-    keys = [
-        "wheel",
-        "model",
-        "role",
-        "zeta_hat",
-        "n_predicted",
-        "v_rmse_mm_per_s",
-        "v_bias_mm_per_s",
-        "v_within_spread",
-        "v_share_measured_above",
-        "p_rmse_W",
-        "p_bias_W",
-        "p_within_spread",
-        "p_share_measured_below",
-    ]
+    keys = [c for c in METRIC_COLUMNS if c != "n_points"]  # the Markdown table leaves out the point count
     f = format_value
     out = [
         "# Chapter 3 experiments: RFT predictions against Tables 3.5-3.6",
