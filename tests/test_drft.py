@@ -8,14 +8,17 @@ from reference import dynamic_segment_forces_numpy, segment_forces_numpy
 
 from rftcore.api.packing import pack
 from rftcore.api.settings import Conditions, SolverSettings
-from rftcore.kernels.forces import dynamic_wheel_loads, segment_chunks, wheel_loads
+from rftcore.kernels.forces import dynamic_wheel_loads, rft_wheel_loads, segment_chunks, wheel_loads, wheel_rhs
 from rftcore.kernels.layout import (
     N_PARAMS,
+    P_DRAWBAR,
     P_DRFT_INERTIA,
     P_DRFT_RADIUS,
     P_DRFT_SURFACE_DROP,
     P_GRAVITY,
+    P_MASS,
     P_OMEGA,
+    P_SPRING_MASS,
     P_WIDTH,
 )
 from rftcore.model.geometry import cylinder, four_spoke
@@ -191,6 +194,34 @@ def test_both_terms_off_is_quasi_static_rft():
     x, z, fx, fz = segment_forces_numpy(0.3, state, geometry, conditions)
     torque = np.sum((x - state[2]) * fz - (z - state[3]) * fx)
     np.testing.assert_allclose(got, [fx.sum(), fz.sum(), torque], rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("terms", [(0.0, 0.0), (900.0, 0.0), (0.0, 1.0), (900.0, 1.0)])
+def test_right_hand_side_and_wheel_loads_choose_the_same_law(terms):
+    # wheel_rhs picks the law itself (a speed matter, docs/model.md "Speed"): it must pick what wheel_loads does
+    geometry, _ = _cylinder_arrays(0.1, 120)
+    args = pack([geometry], [Conditions(omega=6.0, mass=2.0, width=0.02, drawbar=0.3)], SolverSettings())
+    params = args["params"][0].copy()
+    params[[P_DRFT_INERTIA, P_DRFT_SURFACE_DROP, P_DRFT_RADIUS]] = (*terms, 0.1)
+    kernel = [args[k] for k in ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")]
+    chunks = segment_chunks(*kernel[:5])
+    state = np.array([0.3, -0.05, 0.0, 0.07, 0.0])
+    loads = wheel_loads(0.2, state, *kernel, *chunks, True, params, args["coeffs"][0])
+    plain = rft_wheel_loads(0.2, state, *kernel, *chunks, True, params, args["coeffs"][0])
+    dynamic = dynamic_wheel_loads(0.2, state, *kernel, True, params, args["coeffs"][0])
+    assert loads == (plain if terms == (0.0, 0.0) else dynamic)
+    assert terms == (0.0, 0.0) or not np.allclose(plain, dynamic, rtol=1e-6)  # the case tells the laws apart
+    out = np.empty(5)
+    wheel_rhs(0.2, state, out, *kernel, *chunks, True, params, args["coeffs"][0])
+    mass, g = params[P_MASS], params[P_GRAVITY]
+    expected = [
+        (loads[0] - params[P_DRAWBAR]) / mass,
+        (loads[1] - mass * g + params[P_SPRING_MASS] * g) / mass,
+        state[0],
+        state[1],
+        params[P_OMEGA] * loads[2],
+    ]
+    np.testing.assert_array_equal(out, expected)
 
 
 def test_conditions_reject_bad_dynamic_settings():

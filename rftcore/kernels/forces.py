@@ -414,10 +414,62 @@ def dynamic_wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, s
     return fx_tot, fz_tot, torque
 
 
+@njit(cache=True, error_model="numpy")
+def dynamic_terms_on(params) -> bool:
+    """Whether a dynamic-RFT term (inertia or surface drop, :func:`dynamic_wheel_loads`) is on."""
+    return params[P_DRFT_INERTIA] != 0.0 or params[P_DRFT_SURFACE_DROP] != 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def wheel_loads(
+    t,
+    state,
+    seg_x,
+    seg_z,
+    seg_cos2b,
+    seg_sin2b,
+    seg_len,
+    seg_nx,
+    seg_nz,
+    chunk_edges,
+    chunk_bounds,
+    solid,
+    params,
+    coeffs,
+):
+    """Total resistive (F_x N, F_z N, torque N m): :func:`rft_wheel_loads`, or :func:`dynamic_wheel_loads` when
+    ``params[P_DRFT_INERTIA]`` or ``params[P_DRFT_SURFACE_DROP]`` is non-zero.  Arguments as :func:`rft_wheel_loads`.
+
+    :func:`wheel_rhs` makes the same choice itself: with the choice inside the RFT sum, or in a function between
+    the two, the integrator's right-hand side compiled 12-20% slower (0.91-0.97 against 0.80 us per call for the
+    Table 2.3 Mars wheel; issue 22).
+    """
+    if dynamic_terms_on(params):
+        return dynamic_wheel_loads(
+            t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs
+        )
+    return rft_wheel_loads(
+        t,
+        state,
+        seg_x,
+        seg_z,
+        seg_cos2b,
+        seg_sin2b,
+        seg_len,
+        seg_nx,
+        seg_nz,
+        chunk_edges,
+        chunk_bounds,
+        solid,
+        params,
+        coeffs,
+    )
+
+
 # Reassociation lets LLVM vectorise the sums over segments; no finite-math
 # assumptions are made, so NaN and Inf still propagate to the integrator.
 @njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-def wheel_loads(
+def rft_wheel_loads(
     t,
     state,
     seg_x,
@@ -446,12 +498,8 @@ def wheel_loads(
     Parameters ``t`` (s), ``state`` float64[5], the ``seg_*`` float64[n_seg], ``chunk_edges`` int64[m + 1],
     ``chunk_bounds`` float64[m, 4], ``solid``, ``params`` float64[N_PARAMS] and ``coeffs`` float64[24] are
     those described in the module docstring; only v_x, v_z and z of ``state`` are read.
-    Returns (F_x N, F_z N, torque N m).  With a dynamic-RFT term on, :func:`dynamic_wheel_loads` instead.
+    Returns (F_x N, F_z N, torque N m) of plain RFT (the dynamic-RFT terms: :func:`wheel_loads`).
     """
-    if params[P_DRFT_INERTIA] != 0.0 or params[P_DRFT_SURFACE_DROP] != 0.0:
-        return dynamic_wheel_loads(
-            t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs
-        )
     omega = params[P_OMEGA]
     width = params[P_WIDTH]
     smoothing = params[P_SMOOTHING]
@@ -548,22 +596,27 @@ def wheel_rhs(
     ``out`` : float64[5], written: (dv_x/dt m/s^2, dv_z/dt m/s^2, v_x m/s, v_z m/s, dE/dt W).  The other
     parameters are those of :func:`wheel_loads` (see the module docstring).  Returns nothing.
     """
-    fx, fz, torque = wheel_loads(
-        t,
-        state,
-        seg_x,
-        seg_z,
-        seg_cos2b,
-        seg_sin2b,
-        seg_len,
-        seg_nx,
-        seg_nz,
-        chunk_edges,
-        chunk_bounds,
-        solid,
-        params,
-        coeffs,
-    )
+    if dynamic_terms_on(params):  # chosen here, not by wheel_loads: see there
+        fx, fz, torque = dynamic_wheel_loads(
+            t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs
+        )
+    else:
+        fx, fz, torque = rft_wheel_loads(
+            t,
+            state,
+            seg_x,
+            seg_z,
+            seg_cos2b,
+            seg_sin2b,
+            seg_len,
+            seg_nx,
+            seg_nz,
+            chunk_edges,
+            chunk_bounds,
+            solid,
+            params,
+            coeffs,
+        )
     mass = params[P_MASS]
     g = params[P_GRAVITY]
     out[0] = (fx - params[P_DRAWBAR]) / mass
