@@ -117,6 +117,26 @@ def test_batched_prediction_equals_direct_simulate(wheels):
     assert 0.02 < direct.v_avg < 0.1 and 0.5 < direct.power_avg < 5  # the size of Table 3.5's numbers
 
 
+def test_one_batch_of_several_requests_equals_their_own_sweeps(wheels):
+    """predict_many (the chapter's lines and the fit's scan in one sweep) gives each request what it gets alone."""
+    small, large = wheels["four_spoke_small"], wheels["four_spoke_large"]
+    soft = GENERIC_SAND.with_zeta_hat(0.5 * THESIS_ZETA_HAT)
+    requests = [
+        (small, [[small.loads[0]], [small.loads[-1]]], [0.0, 4.0], "thesis", GENERIC_SAND),
+        (large, [large.loads[0]], [0.0], "rig", soft),
+        (small, [small.loads[0]], [-3.0], "rig", soft),
+    ]
+    solver = SolverSettings()
+    batched = ex.predict_many(requests, solver, threads=2)
+    assert [b["v_avg"].shape for b in batched] == [(2, 2), (1,), (1,)]
+    for request, together in zip(requests, batched):
+        alone = ex.predict_points(*request, solver=solver, threads=1)
+        assert set(alone) == set(together)
+        for key in alone:
+            np.testing.assert_array_equal(together[key], alone[key])
+    assert np.all(batched[0]["status"] == 0) and batched[1]["v_avg"][0] > 0
+
+
 def test_rig_model_sand_carries_the_load_not_the_spring(wheels):
     """Hand check of the rig model: over the averaging window the sand's mean force is (drawbar, load)."""
     small = wheels["four_spoke_small"]

@@ -57,10 +57,11 @@ CYLINDER_SEGMENTS = 200
 
 #: Cylinders settle in power only after about one turn (a crossing-3..6 window would sit in the transient and
 #: bias P by ~4%), so they are averaged in exact mode over two turns (three give the same digits); rtol 1e-3 gives
-#: the same averages as A.1's 1e-4 to 1e-8 and 5x fewer steps near zero slip.  Settled points need < 9e4 steps;
-#: at zero slip the lowest segments stick (the force direction flips with their velocity), the step collapses and
-#: the budget ends the point as step_budget instead of spending minutes on it.
-CYLINDER_SOLVER = SolverSettings(averaging="exact", exact_turns=2.0, rtol=1e-3, max_steps=150_000)
+#: the same averages as A.1's 1e-4 to 1e-8 and 5x fewer steps near zero slip.  Settled points need at most 83,000
+#: steps (the 315 ok points of the eight default lines); at zero slip the lowest segments stick (the force direction
+#: flips with their velocity), the step collapses and the budget ends the point as step_budget instead of spending
+#: minutes on it.  Those 16 points spent 42% of the lines' steps at a 150,000 budget, hence 100,000.
+CYLINDER_SOLVER = SolverSettings(averaging="exact", exact_turns=2.0, rtol=1e-3, max_steps=100_000)
 
 MASS_MODELS = ("thesis", "rig")
 MODELS = ("thesis", "rig", "thesis_fitted_zeta", "rig_fitted_zeta")
@@ -232,6 +233,39 @@ def _log(message: str):
     print(f"rftcore.analysis.experiments: {message}", file=sys.stderr, flush=True)
 
 
+def predict_many(
+    requests, solver: SolverSettings, threads: int = 1, label: str | None = None, n_segments: int = CYLINDER_SEGMENTS
+) -> list[dict]:
+    """Several :func:`predict_points` requests in one batched sweep (the threads stay busy to its end).
+
+    ``requests``: (wheel, loads, drawbars, mass_model, medium) tuples, loads and drawbars (N) broadcast together.
+    Returns one {field: array shaped like the broadcast loads} per request; a point's numbers do not depend on the
+    batch it runs in.
+    """
+    geometries, conds, shapes, built = [], [], [], {}
+    for wheel, loads, drawbars, mass_model, medium in requests:
+        loads, drawbars = np.broadcast_arrays(
+            np.atleast_1d(np.asarray(loads, dtype=float)), np.atleast_1d(np.asarray(drawbars, dtype=float))
+        )
+        if wheel.name not in built:  # one geometry object per wheel: the sweep packs it once
+            built[wheel.name] = wheel.geometry(n_segments)
+        conds += [
+            wheel.conditions(float(f), float(d), mass_model, medium) for f, d in zip(loads.ravel(), drawbars.ravel())
+        ]
+        geometries += [built[wheel.name]] * loads.size
+        shapes.append(loads.shape)
+    t0 = time.perf_counter()
+    out = sweep(geometries, conds, solver, threads=threads)
+    if label is not None:
+        _log(f"{label}: {len(conds)} points in {time.perf_counter() - t0:.1f} s ({status_summary(out['status'])})")
+    results, start = [], 0
+    for shape in shapes:
+        stop = start + math.prod(shape)
+        results.append({k: v[start:stop].reshape(shape) for k, v in out.items()})
+        start = stop
+    return results
+
+
 def predict_points(
     wheel: ExperimentWheel,
     loads,
@@ -244,16 +278,8 @@ def predict_points(
     n_segments: int = CYLINDER_SEGMENTS,
 ) -> dict:
     """Steady state at paired (load, drawbar) points (N), one batched sweep; {field: array} as ``sweep``."""
-    loads = np.atleast_1d(np.asarray(loads, dtype=float))
-    drawbars = np.atleast_1d(np.asarray(drawbars, dtype=float))
-    loads, drawbars = np.broadcast_arrays(loads, drawbars)
     solver = solver or default_solver(wheel)
-    conds = [wheel.conditions(float(f), float(d), mass_model, medium) for f, d in zip(loads.ravel(), drawbars.ravel())]
-    t0 = time.perf_counter()
-    out = sweep(wheel.geometry(n_segments), conds, solver, threads=threads)
-    if label is not None:
-        _log(f"{label}: {len(conds)} points in {time.perf_counter() - t0:.1f} s ({status_summary(out['status'])})")
-    return {k: v.reshape(loads.shape) for k, v in out.items()}
+    return predict_many([(wheel, loads, drawbars, mass_model, medium)], solver, threads, label, n_segments)[0]
 
 
 def predict_lines(
@@ -360,7 +386,8 @@ def fit_zeta(
     The objective is not smooth in k (the gait of a four-spoke wheel changes
     with sinkage), so a log-spaced scan of ``n_scan`` values over ``bounds``
     brackets the best one and a bounded Brent search (``xatol`` in ln k) refines
-    it between the scan's neighbours.  Each evaluation is one batched sweep.
+    it between the scan's neighbours.  The scan and k = 1 (the thesis' sand, reported beside the fit) run as one
+    batched sweep, each step of the search as one more.
     """
     from scipy.optimize import minimize_scalar
 
@@ -370,22 +397,39 @@ def fit_zeta(
     loads, drawbars = measured["load"].values, measured["drawbar"].values
     cache, evaluations = {}, {}
 
+    def sand(k):
+        return GENERIC_SAND.with_zeta_hat(k * THESIS_ZETA_HAT)
+
+    def record(k, out):
+        evaluations[k] = out
+        cache[k] = misfit(measured, out["v_avg"], out["power_avg"])
+
     def objective(u):
         k = math.exp(u)
         if k not in cache:
             t0 = time.perf_counter()
-            medium = GENERIC_SAND.with_zeta_hat(k * THESIS_ZETA_HAT)
-            out = predict_points(wheel, loads, drawbars, mass_model, medium, solver, threads)
-            evaluations[k] = out
-            cache[k] = misfit(measured, out["v_avg"], out["power_avg"])
+            record(k, predict_points(wheel, loads, drawbars, mass_model, sand(k), solver, threads))
             if verbose:
                 _log(
                     f"fit zeta ({wheel.name}, {mass_model} mass model): k = {k:.4f}, {loads.size} points in "
-                    f"{time.perf_counter() - t0:.1f} s ({status_summary(out['status'])}), objective {cache[k]:.5f}"
+                    f"{time.perf_counter() - t0:.1f} s ({status_summary(evaluations[k]['status'])}), "
+                    f"objective {cache[k]:.5f}"
                 )
         return cache[k]
 
     scan = np.linspace(math.log(lo), math.log(hi), n_scan)
+    # the scan and the thesis' sand (k = 1) in one batched sweep; the search's points then one sweep each
+    batch_k = [math.exp(u) for u in scan] + [1.0]
+    t0 = time.perf_counter()
+    requests = [(wheel, loads, drawbars, mass_model, sand(k)) for k in batch_k]
+    for k, out in zip(batch_k, predict_many(requests, solver or default_solver(wheel), threads)):
+        record(k, out)
+    if verbose:
+        _log(
+            f"fit zeta ({wheel.name}, {mass_model} mass model): scan of {len(batch_k)} multipliers, "
+            f"{len(requests) * loads.size} points in {time.perf_counter() - t0:.1f} s, best objective "
+            f"{min(cache.values()):.5f}"
+        )
     values = np.array([objective(u) for u in scan])
     best = int(np.argmin(values))
     a, b = scan[max(best - 1, 0)], scan[min(best + 1, n_scan - 1)]
@@ -614,39 +658,35 @@ def experiment_predictions(
         "cylinder_small": drawbar_grid(wheels["cylinder_small"], n_drawbar_cylinder),
         "cylinder_large": drawbar_grid(wheels["cylinder_large"], n_drawbar_cylinder),
     }
+    # Every line and measured point in one batched sweep per solver (four-spoke, cylinder); the small wheel's
+    # measured points under the fits' sands are the fit's own evaluations, not run again.
+    requests = {}  # (kind, model, wheel) -> (wheel spec, loads, drawbars, mass model, medium)
+    for w in WHEELS:
+        for m in MODELS:
+            f, d = np.meshgrid(np.asarray(wheels[w].loads, float), grids[w], indexing="ij")
+            requests[("lines", m, w)] = (wheels[w], f, d, mass_model_of(m), model_medium(m, fits))
+            fitted_sand = m.endswith("fitted_zeta") or THESIS_ZETA_HAT == GENERIC_SAND.zeta_hat
+            if w in measured and not (fit and w == fitted_wheel and fitted_sand):
+                points = (measured[w]["load"].values, measured[w]["drawbar"].values)
+                requests[("points", m, w)] = (wheels[w], *points, mass_model_of(m), model_medium(m, fits))
+    results = {}
+    for design in ("four-spoke", "cylinder"):
+        keys = [k for k in requests if wheels[k[2]].design == design]
+        solver_w = solver_of(next(k[2] for k in keys))
+        outs = predict_many(
+            [requests[k] for k in keys], solver_w, threads, f"lines and measured points, {design}", cylinder_segments
+        )
+        results.update(zip(keys, outs))
     lines, at_points = {}, {}
     for w in WHEELS:
         for m in MODELS:
-            medium = model_medium(m, fits)
-            out = predict_lines(
-                wheels[w],
-                wheels[w].loads,
-                grids[w],
-                mass_model_of(m),
-                medium,
-                solver_of(w),
-                threads,
-                label=f"lines {w}, {m}",
-                n_segments=cylinder_segments,
-            )
-            out["drawbar"] = grids[w]
-            lines[(m, w)] = out
-            fitted_sand = m.endswith("fitted_zeta") or THESIS_ZETA_HAT == GENERIC_SAND.zeta_hat
-            if w in measured and fit and w == fitted_wheel and fitted_sand:
-                # the fit ran these very points (its multiplier 1 is the thesis' sand): not run again
+            lines[(m, w)] = {**results[("lines", m, w)], "drawbar": grids[w]}
+            _log(f"lines {w}, {m}: {status_summary(lines[(m, w)]['status'])}")
+            if ("points", m, w) in results:
+                at_points[(m, w)] = results[("points", m, w)]
+            elif w in measured:  # the fit ran these very points (its multiplier 1 is the thesis' sand)
                 fitted = fits[mass_model_of(m)]
                 at_points[(m, w)] = fitted.evaluations[fitted.multiplier if m.endswith("fitted_zeta") else 1.0]
-            elif w in measured:
-                at_points[(m, w)] = predict_points(
-                    wheels[w],
-                    measured[w]["load"].values,
-                    measured[w]["drawbar"].values,
-                    mass_model_of(m),
-                    medium,
-                    solver_of(w),
-                    threads,
-                    label=f"measured points {w}, {m}",
-                )
 
     collapse = scaled_collapse(measured["four_spoke_small"], measured["four_spoke_large"])
     model_collapse = {}
