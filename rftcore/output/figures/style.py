@@ -59,6 +59,8 @@ def save_figure(fig, stem) -> list[Path]:
             with atomic_path(path) as tmp:
                 fig.savefig(tmp, format=fmt, bbox_inches="tight")
             paths.append(path)
+            # The first format ran the layout; the others reuse its positions instead of solving it again.
+            fig.set_layout_engine("none")
     plt.close(fig)
     return paths
 
