@@ -12,7 +12,7 @@ from rftcore.api.packing import pack
 from rftcore.api.trajectory import run_path
 from rftcore.kernels.batch import run_trajectory
 from rftcore.kernels.integrator import _BI
-from rftcore.kernels.layout import N_SOLVER, S_ATOL, S_MAX_STEPS, S_REFINE, S_RTOL, S_T_END, S_Z_FLOOR
+from rftcore.kernels.layout import M_T, N_SOLVER, S_ATOL, S_MAX_STEPS, S_REFINE, S_RTOL, S_T_END, S_Z_FLOOR
 from rftcore.model.geometry import WheelGeometry
 
 
@@ -83,7 +83,8 @@ def test_mars_wheel_agrees_with_scipy_rk45(mars_earth):
 
 def test_trajectory_markers_are_upward_crossings(mars_earth):
     (geometry, conditions), _ = mars_earth
-    t, y, _, lin_t, ev_t, code = run_path(geometry, conditions, SolverSettings(duration=25.0))
+    t, y, _, lin, ev, code = run_path(geometry, conditions, SolverSettings(duration=25.0))
+    lin_t, ev_t = lin[:, M_T], ev[:, M_T]
     assert code == 0 and len(lin_t) == len(ev_t) >= 6
     np.testing.assert_allclose(lin_t, ev_t, atol=0.05)
     vz_at = np.interp(ev_t, t, y[:, 1])

@@ -16,7 +16,8 @@ def run_path(geometry, conditions, solver, capacity: int = 200_000):
     """Integrate one point keeping every output point; grows the buffer until it fits.
 
     Integration is deterministic, so a rerun with a bigger buffer repeats the
-    same steps.  Returns (times, states, kernel args, lin markers, ev markers).
+    same steps.  Returns (times, states, kernel args, lin markers, ev markers, status code); the markers are
+    float64[n, N_MARKER] rows (``layout.M_*`` columns), oldest first.
     """
     args = pack([geometry], [conditions], solver)
     seg = {k: args[k] for k in ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")}
@@ -39,7 +40,7 @@ def run_path(geometry, conditions, solver, capacity: int = 200_000):
             break
         capacity *= 4
     kernel = dict(seg, solid=args["solid"][0], params=args["params"][0], coeffs=args["coeffs"][0])
-    return t[:n].copy(), y[:n].copy(), kernel, _ordered(lin, n_lin)[:, M_T], _ordered(ev, n_ev)[:, M_T], code
+    return t[:n].copy(), y[:n].copy(), kernel, _ordered(lin, n_lin), _ordered(ev, n_ev), code
 
 
 def segments_along(times, states, kernel) -> np.ndarray:
@@ -60,7 +61,8 @@ def _ordered(markers, n):
 
 def trajectory_dataset(geometry, conditions, solver, result=None) -> xr.Dataset:
     """The wheel's path: axle state, energy, loads and the period markers, with units."""
-    t, y, kernel, lin_t, ev_t, code = run_path(geometry, conditions, solver)
+    t, y, kernel, lin, ev, code = run_path(geometry, conditions, solver)
+    lin_t, ev_t = lin[:, M_T], ev[:, M_T]
     loads = loads_along(t, y, **kernel)
     ds = xr.Dataset(
         {
