@@ -18,7 +18,14 @@ from rftcore.analysis.optima import MODE_VARIABLES, extremum_coordinate, tangenc
 from rftcore.analysis.variational import euler_lagrange_curve, pulled_tread_optimum
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import sweep
-from rftcore.model.geometry import WheelGeometry, four_spoke, superball, superball_radius, triangle_wheel
+from rftcore.model.geometry import (
+    WheelGeometry,
+    four_spoke,
+    solid_from_polygon,
+    superball,
+    superball_radius,
+    triangle_wheel,
+)
 from rftcore.model.media import GENERIC_SAND, MEDIA, Medium
 from rftcore.model.units import DEG, EARTH_GRAVITY
 from rftcore.model.validation import check_count, check_positive
@@ -190,26 +197,9 @@ def a3_superball(chi: float, radius: float, num_segs: int) -> WheelGeometry:
     phi = np.concatenate([upper, 2.0 * math.pi - upper[-2:0:-1]])  # A.3: [theta, mirrored], the repeats dropped
     r = superball_radius(phi, chi, radius)
     r[np.isclose(np.abs(np.cos(phi)), 1.0)] = radius  # on the x axis exactly (eq. 2.1)
-    vx, vz = r * np.cos(phi), r * np.sin(phi)
-    nx_, nz_ = np.roll(vx, -1), np.roll(vz, -1)
-    dx, dz = nx_ - vx, nz_ - vz
-    seg_len = np.hypot(dx, dz)
-    outline = np.column_stack([np.append(vx, vx[0]), np.append(vz, vz[0])])
-    return WheelGeometry(
-        "superball",
-        0.5 * (vx + nx_),
-        0.5 * (vz + nz_),
-        -np.arctan2(dz, dx),
-        seg_len,
-        dz / seg_len,
-        -dx / seg_len,
-        True,
-        float(radius),
-        float(np.max(r)),
-        (outline,),
-        {"chi": float(chi), "radius": float(radius), "num_segs": int(num_segs)},
-        2,  # mirror-symmetric in x and z: the same after half a turn
-    )
+    polygon = np.column_stack([r * np.cos(phi), r * np.sin(phi)])
+    params = {"chi": float(chi), "radius": float(radius), "num_segs": int(num_segs)}
+    return solid_from_polygon("superball", polygon, radius, params, 2, np.max(r))  # 2: the same after half a turn
 
 
 #: Section 2.2.1's four statements: (omega end, quantity) -> the thesis' chi.

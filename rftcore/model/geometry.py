@@ -175,6 +175,42 @@ def triangle_wheel(
     return _treaded("triangle", vertices, segments_per_bar, n_treads, float(height), params)
 
 
+def solid_from_polygon(
+    design: str,
+    polygon: np.ndarray,
+    characteristic_length: float,
+    parameters: dict,
+    symmetry: int | None,
+    outer_radius: float | None = None,
+) -> WheelGeometry:
+    """A solid wheel whose segments are the edges of a counter-clockwise polygon (k, 2), first vertex not repeated.
+
+    Midpoints, beta = minus the edge's direction angle and outward normals (dz, -dx) / |d| (eq. 2.1's superball,
+    A.3, and every solid outline).  ``outer_radius`` (m) where the curve gives it exactly (the superball's R on the
+    axes); default the farthest vertex.
+    """
+    following = np.roll(polygon, -1, axis=0)
+    dx, dz = (following - polygon).T
+    length = np.hypot(dx, dz)
+    if outer_radius is None:
+        outer_radius = np.max(np.hypot(polygon[:, 0], polygon[:, 1]))
+    return WheelGeometry(
+        design,
+        0.5 * (polygon[:, 0] + following[:, 0]),
+        0.5 * (polygon[:, 1] + following[:, 1]),
+        -np.arctan2(dz, dx),
+        length,
+        dz / length,
+        -dx / length,
+        True,
+        float(characteristic_length),
+        float(outer_radius),
+        (np.vstack([polygon, polygon[:1]]),),
+        parameters,
+        symmetry,
+    )
+
+
 def superball_radius(polar_angle, chi: float, radius: float):
     """r(phi) of |x/R|^(2 chi) + |z/R|^(2 chi) = 1 (eq. 2.1) along polar angle phi."""
     c = np.abs(np.cos(polar_angle))
@@ -204,26 +240,9 @@ def superball(chi: float, radius: float, n_segments: int = 200, design: str = "s
     r[::quarter] = radius
     vx[::quarter] = radius * np.array([1.0, 0.0, -1.0, 0.0])
     vz[::quarter] = radius * np.array([0.0, 1.0, 0.0, -1.0])
-    nx_, nz_ = np.roll(vx, -1), np.roll(vz, -1)
-    dx, dz = nx_ - vx, nz_ - vz
-    seg_len = np.hypot(dx, dz)
-    outline = np.column_stack([np.append(vx, vx[0]), np.append(vz, vz[0])])
     params = {"chi": float(chi), "radius": float(radius), "n_segments": n_segments}
-    return WheelGeometry(
-        design,
-        0.5 * (vx + nx_),
-        0.5 * (vz + nz_),
-        -np.arctan2(dz, dx),
-        seg_len,
-        dz / seg_len,
-        -dx / seg_len,
-        True,
-        float(radius),
-        float(np.max(r)),
-        (outline,),
-        params,
-        0 if design == "cylinder" else 4,
-    )
+    symmetry = 0 if design == "cylinder" else 4
+    return solid_from_polygon(design, np.column_stack([vx, vz]), radius, params, symmetry, np.max(r))
 
 
 def cylinder(radius: float, n_segments: int = 200) -> WheelGeometry:

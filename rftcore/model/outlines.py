@@ -16,7 +16,7 @@ import numpy as np
 
 from rftcore.model import geometry
 from rftcore.model.expressions import parse as parse_formula
-from rftcore.model.geometry import WheelGeometry, _polyline_segments, _rotate_clockwise
+from rftcore.model.geometry import WheelGeometry, _polyline_segments, _rotate_clockwise, solid_from_polygon
 from rftcore.model.outline_files import (
     READERS,
     OutlineError,
@@ -65,38 +65,6 @@ def subdivide(vertices: np.ndarray, segment_length: float, closed: bool) -> np.n
 def _rotate_counter_clockwise(points: np.ndarray, angle: float) -> np.ndarray:
     c, s = math.cos(angle), math.sin(angle)
     return np.column_stack([c * points[:, 0] - s * points[:, 1], s * points[:, 0] + c * points[:, 1]])
-
-
-def solid_from_polygon(
-    design: str,
-    polygon: np.ndarray,
-    characteristic_length: float,
-    parameters: dict,
-    symmetry: int | None,
-) -> WheelGeometry:
-    """A solid wheel whose segments are the edges of a counter-clockwise polygon (k, 2), first vertex not repeated.
-
-    Midpoints, beta = minus the edge's direction angle and outward normals (dz, -dx) / |d|, as the superball's
-    (model/geometry.py).
-    """
-    following = np.roll(polygon, -1, axis=0)
-    dx, dz = (following - polygon).T
-    length = np.hypot(dx, dz)
-    return WheelGeometry(
-        design,
-        0.5 * (polygon[:, 0] + following[:, 0]),
-        0.5 * (polygon[:, 1] + following[:, 1]),
-        -np.arctan2(dz, dx),
-        length,
-        dz / length,
-        -dx / length,
-        True,
-        float(characteristic_length),
-        float(np.max(np.hypot(polygon[:, 0], polygon[:, 1]))),
-        (np.vstack([polygon, polygon[:1]]),),
-        parameters,
-        symmetry,
-    )
 
 
 def grouser_thickness(radius: float, n_grousers: int, thickness: float | None, angle: float | None) -> float:
