@@ -294,8 +294,12 @@ def predict_lines(
     n_segments: int = CYLINDER_SEGMENTS,
 ) -> dict:
     """Prediction lines: every load with every drawbar, arrays of shape (n_load, n_drawbar)."""
-    f, d = np.meshgrid(np.asarray(loads, float), np.asarray(drawbars, float), indexing="ij")
-    return predict_points(wheel, f, d, mass_model, medium, solver, threads, label, n_segments)
+    return predict_points(wheel, *line_grid(loads, drawbars), mass_model, medium, solver, threads, label, n_segments)
+
+
+def line_grid(loads, drawbars) -> tuple[np.ndarray, np.ndarray]:
+    """(loads, drawbars) of every load with every drawbar, each of shape (n_load, n_drawbar)."""
+    return tuple(np.meshgrid(np.asarray(loads, float), np.asarray(drawbars, float), indexing="ij"))
 
 
 def drawbar_grid(wheel: ExperimentWheel, n: int, small: ExperimentWheel | None = None) -> np.ndarray:
@@ -663,7 +667,7 @@ def experiment_predictions(
     requests = {}  # (kind, model, wheel) -> (wheel spec, loads, drawbars, mass model, medium)
     for w in WHEELS:
         for m in MODELS:
-            f, d = np.meshgrid(np.asarray(wheels[w].loads, float), grids[w], indexing="ij")
+            f, d = line_grid(wheels[w].loads, grids[w])
             requests[("lines", m, w)] = (wheels[w], f, d, mass_model_of(m), model_medium(m, fits))
             fitted_sand = m.endswith("fitted_zeta") or THESIS_ZETA_HAT == GENERIC_SAND.zeta_hat
             if w in measured and not (fit and w == fitted_wheel and fitted_sand):
