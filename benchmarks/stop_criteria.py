@@ -19,9 +19,10 @@ import sys
 
 import numpy as np
 
+from rftcore.api.packing import pack
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.trajectory import run_path
-from rftcore.kernels.layout import M_E, M_T, M_X
+from rftcore.kernels.layout import M_E, M_T, M_X, S_T_END
 from rftcore.kernels.steady import STOP_MARGIN
 from rftcore.model.geometry import four_spoke, superball
 
@@ -33,13 +34,16 @@ LENGTHS = (0.1, 0.25, 0.5, 0.75, 1.0, 1.25)
 
 
 def ev_markers(geometry, conditions, solver):
-    """The run's ev markers (time, x, energy), oldest first."""
+    """The run's ev markers (time, x, energy), oldest first; the check's floors (v m/s, P W) and the cap (s), as
+    the engine packs them."""
     ev = run_path(geometry, conditions, solver)[4]
-    return ev[:, [M_T, M_X, M_E]].copy()
+    args = pack([geometry], [conditions], solver)
+    floors = np.array([args["v_floor"][0], args["p_floor"][0]])
+    return ev[:, [M_T, M_X, M_E]].copy(), floors, float(args["solver_rows"][0, S_T_END])
 
 
 def sample(n: int, seed: int):
-    """(name, markers, omega, outer radius) of n points, half superball and half length-study four-spoke."""
+    """(name, markers, floors, cap) of n points, half superball and half length-study four-spoke."""
     rng = np.random.default_rng(seed)
     ball = SolverSettings(averaging="exact", exact_turns=TURNS, contact_smoothing=1e-4, stop_early=False)
     spoke = SolverSettings(averaging="exact", exact_turns=TURNS, stop_early=False)
@@ -52,8 +56,7 @@ def sample(n: int, seed: int):
         else:
             theta, length = 5 * rng.integers(18, 72), LENGTHS[rng.integers(0, len(LENGTHS))]
             geometry, solver, name = four_spoke(math.radians(theta), length), spoke, f"four-spoke {theta} {length}"
-        markers = ev_markers(geometry, Conditions(omega=omega, mass=MASS, width=WIDTH), solver)
-        points.append((name, markers, omega, geometry.outer_radius))
+        points.append((name, *ev_markers(geometry, Conditions(omega=omega, mass=MASS, width=WIDTH), solver)))
     return points
 
 
@@ -93,11 +96,9 @@ def _passes(w, i, floors) -> bool:
 
 def replay(points, criterion) -> dict:
     fractions, errors, status_changes = [], [], 0
-    for _, markers, omega, radius in points:
+    for _, markers, floors, t_cap in points:
         t, w = _windows(markers)
         n = len(t)
-        floors = np.array([1e-3 * omega * radius, 1e-3 * omega * MASS * 9.81 * radius])  # api.packing's floors
-        t_cap = TURNS * 2 * math.pi / omega
 
         stop, streak = n - 1, 0
         for i in range(2 * PERIODS, n):
