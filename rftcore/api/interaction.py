@@ -312,6 +312,14 @@ def _efficiency(drawbar_pull, vx, power):
         return np.where(power > 0.0, drawbar_pull * vx / power, np.nan)
 
 
+def _drive(slips, omega, outer_radius, eq):
+    """v_x (m/s, (1 - s) omega R_out), power (W, torque omega) and tractive efficiency at the equilibria ``eq`` of a
+    quasi-static slip curve (2D or 3D law)."""
+    vx = (1.0 - slips) * omega * outer_radius
+    power = eq["torque"] * omega
+    return vx, power, _efficiency(eq["fx"], vx, power)
+
+
 def slip_curve(
     geometry: WheelGeometry,
     slips,
@@ -353,8 +361,7 @@ def slip_curve(
         phase_average=phase_average,
         max_sinkage=max_sinkage,
     )
-    vx = (1.0 - s) * omega * geometry.outer_radius
-    power = eq["torque"] * omega
+    vx, power, efficiency = _drive(s, omega, geometry.outer_radius, eq)
     return {
         "slip": s,
         "vx": vx,
@@ -363,7 +370,7 @@ def slip_curve(
         "drawbar_pull": eq["fx"],
         "torque": eq["torque"],
         "power": power,
-        "efficiency": _efficiency(eq["fx"], vx, power),
+        "efficiency": efficiency,
         "n_contact": eq["n_contact"],
         "status": eq["status"],
     }

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rftcore.api.interaction import _efficiency, _finite_array, _load, _solve_sinkages, _velocity
+from rftcore.api.interaction import _drive, _finite_array, _load, _solve_sinkages, _velocity
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.kernels.interaction import L_CONTACT, L_FX, L_FZ, L_TORQUE, N_LOAD, N_STATE
 from rftcore.kernels.rft3d import (
@@ -261,8 +261,7 @@ def slip_curve(
         phase_average=phase_average,
         max_sinkage=max_sinkage,
     )
-    vx = (1.0 - s) * omega * mesh.outer_radius
-    power = eq["torque"] * omega
+    vx, power, efficiency = _drive(s, omega, mesh.outer_radius, eq)
     return {
         "slip": s,
         "vx": vx,
@@ -271,7 +270,7 @@ def slip_curve(
         "lateral_force": eq["fy"],
         "torque": eq["torque"],
         "power": power,
-        "efficiency": _efficiency(eq["fx"], vx, power),
+        "efficiency": efficiency,
         "mx": eq["mx"],
         "mz": eq["mz"],
         "n_contact": eq["n_contact"],
