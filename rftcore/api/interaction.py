@@ -256,6 +256,24 @@ def _load(mass, spring_mass, gravity):
     return (mass - spring_mass) * gravity
 
 
+def _equilibria(loads, mass, spring_mass, gravity, vx, slip, vz, omega, phase, max_sinkage):
+    """The state arguments of a sinkage equilibrium checked and broadcast, and their equilibria under ``loads``
+    (:class:`_Packed`, or the 3D law's view of it in api.rft3d).  Returns (sinkage, status, the flat states
+    (v_x, v_z, omega, phase), their shape)."""
+    load = _load(mass, spring_mass, gravity)
+    if max_sinkage is None:
+        max_sinkage = loads.outer_radius
+    check_finite("max_sinkage", max_sinkage, 0.0, low_open=True, unit="m")
+    om = _finite_array("omega", omega, 0.0, unit="rad/s")
+    v = _velocity(vx, slip, om, loads.outer_radius)
+    w = _finite_array("vz", vz, unit="m/s")
+    ph = _finite_array("phase", phase, unit="rad")
+    shape = np.broadcast(v, w, om, ph).shape
+    flat = [np.broadcast_to(a, shape).ravel().astype(np.float64) for a in (v, w, om, ph)]
+    h, status = _solve_sinkages(loads, *flat, load, float(max_sinkage))
+    return h, status, flat, shape
+
+
 def sinkage_equilibrium(
     geometry: WheelGeometry,
     mass: float,
@@ -282,17 +300,7 @@ def sinkage_equilibrium(
     "n_contact" (there; NaN without a root)}, arrays of the broadcast shape of the state arguments.
     """
     packed = _packed(geometry, width, medium, gravity, contact_smoothing, direction_smoothing, phase_average)
-    load = _load(mass, spring_mass, gravity)
-    if max_sinkage is None:
-        max_sinkage = packed.outer_radius
-    check_finite("max_sinkage", max_sinkage, 0.0, low_open=True, unit="m")
-    om = _finite_array("omega", omega, 0.0, unit="rad/s")
-    v = _velocity(vx, slip, om, packed.outer_radius)
-    w = _finite_array("vz", vz, unit="m/s")
-    ph = _finite_array("phase", phase, unit="rad")
-    shape = np.broadcast(v, w, om, ph).shape
-    flat = [np.broadcast_to(a, shape).ravel().astype(np.float64) for a in (v, w, om, ph)]
-    h, status = _solve_sinkages(packed, *flat, load, float(max_sinkage))
+    h, status, flat, shape = _equilibria(packed, mass, spring_mass, gravity, vx, slip, vz, omega, phase, max_sinkage)
     states = np.column_stack([np.nan_to_num(h, nan=0.0)] + flat)
     out = packed(np.ascontiguousarray(states))[0]
     out[np.isnan(h)] = np.nan

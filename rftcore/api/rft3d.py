@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rftcore.api.interaction import _drive, _finite_array, _load, _solve_sinkages, _velocity
+from rftcore.api.interaction import _drive, _equilibria, _finite_array, _velocity
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.kernels.interaction import L_CONTACT, L_FX, L_FZ, L_TORQUE, N_LOAD, N_STATE
 from rftcore.kernels.rft3d import (
@@ -212,17 +212,7 @@ def sinkage_equilibrium(
     packed = pack_mesh(mesh, Medium3D.matched() if medium is None else medium, gravity, phase_average)
     tan_a = float(_slip_tangent(slip_angle))
     planar = _Planar(packed, tan_a)
-    load = _load(mass, spring_mass, gravity)
-    if max_sinkage is None:
-        max_sinkage = packed.outer_radius
-    check_finite("max_sinkage", max_sinkage, 0.0, low_open=True, unit="m")
-    om = _finite_array("omega", omega, 0.0, unit="rad/s")
-    v = _velocity(vx, slip, om, packed.outer_radius)
-    w = _finite_array("vz", vz, unit="m/s")
-    ph = _finite_array("phase", phase, unit="rad")
-    shape = np.broadcast(v, w, om, ph).shape
-    flat = [np.broadcast_to(a, shape).ravel().astype(np.float64) for a in (v, w, om, ph)]
-    h, status = _solve_sinkages(planar, *flat, load, float(max_sinkage))
+    h, status, flat, shape = _equilibria(planar, mass, spring_mass, gravity, vx, slip, vz, omega, phase, max_sinkage)
     out = planar.full(np.column_stack([np.nan_to_num(h, nan=0.0)] + flat))
     out[np.isnan(h)] = np.nan
     return {"sinkage": h.reshape(shape), "status": status.reshape(shape), **_result(out, shape)}
