@@ -869,6 +869,22 @@ def _check_omega(sub, omega, low_open, slip_given):
         sub.error("--slip: needs --omega > 0 (slip = 1 - vx / (omega R_out)); give --vx for pure translation")
 
 
+_LOAD_NOTES_2D = {"fx": "N (+ toward +x)", "fz": "N (+ up)", "torque": "N m (drive torque: power = torque omega)"}
+
+
+def _print_loads(r, args, notes):
+    """`rft forces`' output: the loads named by ``notes`` ({key: unit and note}, in print order), as JSON with
+    ``--json``; n_contact an integer unless phase-averaged."""
+    out = {k: float(r[k]) for k in notes}
+    if args.phase_average == 1:
+        out["n_contact"] = int(out["n_contact"])
+    if args.json:
+        print(json.dumps({k: _finite_or_none(v) for k, v in out.items()}, allow_nan=False))
+    else:
+        for key, note in notes.items():
+            print(f"{key:<12}{out[key]:.6g} {note}")
+
+
 def _forces(sub, args) -> int:
     _check_model_flags(sub, args)
     geometry, kwargs = _interaction_inputs(sub, args)
@@ -891,16 +907,7 @@ def _forces(sub, args) -> int:
         )
     except ValueError as exc:
         _flag_error(sub, exc, given)
-    out = {k: float(r[k]) for k in ("fx", "fz", "torque", "n_contact")}
-    if args.phase_average == 1:
-        out["n_contact"] = int(out["n_contact"])
-    if args.json:
-        print(json.dumps({k: _finite_or_none(v) for k, v in out.items()}, allow_nan=False))
-    else:
-        print(f"fx          {out['fx']:.6g} N (+ toward +x)")
-        print(f"fz          {out['fz']:.6g} N (+ up)")
-        print(f"torque      {out['torque']:.6g} N m (drive torque: power = torque omega)")
-        print(f"n_contact   {out['n_contact']:.6g} of {geometry.n_segments} segments")
+    _print_loads(r, args, {**_LOAD_NOTES_2D, "n_contact": f"of {geometry.n_segments} segments"})
     return 0
 
 
@@ -929,19 +936,16 @@ def _forces3d(sub, args, geometry, kwargs) -> int:
         )
     except ValueError as exc:
         _flag_error(sub, exc)
-    out = {k: float(r[k]) for k in ("fx", "fy", "fz", "torque", "mx", "mz", "n_contact")}
-    if args.phase_average == 1:
-        out["n_contact"] = int(out["n_contact"])
-    if args.json:
-        print(json.dumps({k: _finite_or_none(v) for k, v in out.items()}, allow_nan=False))
-    else:
-        print(f"fx          {out['fx']:.6g} N (+ toward +x)")
-        print(f"fy          {out['fy']:.6g} N (+ along the axle, +y)")
-        print(f"fz          {out['fz']:.6g} N (+ up)")
-        print(f"torque      {out['torque']:.6g} N m (drive torque: power = torque omega)")
-        print(f"mx          {out['mx']:.6g} N m (moment about x through the axle)")
-        print(f"mz          {out['mz']:.6g} N m (moment about z through the axle)")
-        print(f"n_contact   {out['n_contact']:.6g} of {mesh.n_facets} facets")
+    notes = {
+        "fx": _LOAD_NOTES_2D["fx"],
+        "fy": "N (+ along the axle, +y)",
+        "fz": _LOAD_NOTES_2D["fz"],
+        "torque": _LOAD_NOTES_2D["torque"],
+        "mx": "N m (moment about x through the axle)",
+        "mz": "N m (moment about z through the axle)",
+        "n_contact": f"of {mesh.n_facets} facets",
+    }
+    _print_loads(r, args, notes)
     return 0
 
 
