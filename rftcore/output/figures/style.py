@@ -46,7 +46,11 @@ def new_figure(nrows=1, ncols=1, width=6.4, height=4.2, **kwargs):
 
 
 def save_figure(fig, stem) -> list[Path]:
-    """Write ``stem``.png and ``stem``.pdf (``stem`` may carry either suffix); close the figure."""
+    """Write ``stem``.png and ``stem``.pdf (``stem`` may carry either suffix); close the figure.
+
+    The layout and the tight bounding box are found once, at the PNG's dpi, and every format reuses them:
+    ``bbox_inches="tight"`` per format drew each figure twice for each file (a third of the figures' time).
+    """
     stem = Path(stem)
     if stem.suffix[1:] in FIGURE_FORMATS:
         stem = stem.with_suffix("")
@@ -54,13 +58,17 @@ def save_figure(fig, stem) -> list[Path]:
     paths = []
     plt = _pyplot()
     with plt.rc_context(STYLE):
+        fig.set_dpi(STYLE["savefig.dpi"])
+        fig.draw_without_rendering()  # runs the layout engine
+        # None, not "none": a placeholder engine would still make every savefig draw the figure once more.
+        fig.set_layout_engine(None)
+        pad = plt.rcParams["savefig.pad_inches"]
+        bbox = fig.get_tightbbox(fig.canvas.get_renderer()).padded(pad)
         for fmt in FIGURE_FORMATS:
             path = stem.with_suffix(f".{fmt}")
             with atomic_path(path) as tmp:
-                fig.savefig(tmp, format=fmt, bbox_inches="tight")
+                fig.savefig(tmp, format=fmt, bbox_inches=bbox)
             paths.append(path)
-            # The first format ran the layout; the others reuse its positions instead of solving it again.
-            fig.set_layout_engine("none")
     plt.close(fig)
     return paths
 
