@@ -188,6 +188,32 @@ def periodic_settled_numpy(t, x, e, periods, steady_rtol, v_floor, p_floor, t_ca
     return True
 
 
+def thesis_decided_numpy(t, x, e, periods, steady_rtol, v_floor, p_floor, v_thesis, p_thesis, transient_rtol):
+    """Thesis mode's early stop from the ev markers (t s, x m, E J; oldest first) and the thesis window (v, P).
+
+    The periodicity check at steady_rtol / 2 (as :func:`periodic_settled_numpy`, without the drift to the cap)
+    must pass, and the transient flag (:func:`thesis_status_numpy`) must be decided: |thesis - settled| more than
+    2 steady_rtol (|settled| + floor) above transient_rtol (|settled| + floor) for v or P, or that much below it
+    for both.
+    """
+    t, x, e = (np.asarray(a, float) for a in (t, x, e))
+    if t.size < 2 * periods + 1:
+        return False
+    a, m, b = t.size - 1 - 2 * periods, t.size - 1 - periods, t.size - 1
+    sides = []
+    for q, floor, thesis in ((x, v_floor, v_thesis), (e, p_floor, p_thesis)):
+        last = (q[b] - q[m]) / (t[b] - t[m])
+        prev = (q[m] - q[a]) / (t[m] - t[a])
+        scale = abs(last) + floor
+        if abs(last - prev) > 0.5 * steady_rtol * scale:
+            return False
+        gap = abs(thesis - last) - transient_rtol * scale
+        sides.append(1 if gap > 2 * steady_rtol * scale else -1 if gap < -2 * steady_rtol * scale else 0)
+    if transient_rtol <= 0:
+        return True
+    return max(sides) > 0 or max(sides) < 0
+
+
 def dynamic_segment_forces_numpy(t, state, geometry, conditions, radius, inertia, drop_factor, smoothing=0.0):
     """Dynamic RFT (Agarwal et al. 2021, eq. 4) per segment: (x, z, f_x, f_z), written from the paper's text.
 

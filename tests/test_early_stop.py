@@ -1,7 +1,8 @@
 """Each point stops once its stored values are determined (issue 22), and the numbers stay those of the full run.
 
-- the stop test (kernels.steady.periodic_settled) against its NumPy twin;
+- the stop tests (kernels.steady.periodic_settled, and thesis_decided for thesis mode) against their NumPy twins;
 - thesis-mode averages bit-identical with and without the early stop, exact-mode averages within steady_rtol;
+- thesis mode stops as soon as its status is decided, ahead of the exact mode's K successive passes;
 - points that share a geometry share its packed arrays, with the same numbers as unshared copies;
 - the thread split (api.simulation.run_blocks) covers every point once.
 """
@@ -16,13 +17,13 @@ import threading
 import numpy as np
 import pytest
 from conftest import DEG
-from reference import periodic_settled_numpy
+from reference import periodic_settled_numpy, thesis_decided_numpy
 
 from rftcore import Conditions, SolverSettings, Status, four_spoke, superball, sweep
 from rftcore.api.packing import pack
 from rftcore.api.simulation import run_blocks
 from rftcore.kernels.layout import M_E, M_T, M_X, N_MARKER
-from rftcore.kernels.steady import periodic_settled
+from rftcore.kernels.steady import periodic_settled, thesis_decided
 
 MARS = dict(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)  # Table 2.3
 
@@ -33,22 +34,43 @@ def _markers(t, x, e):
     return m
 
 
+def _random_markers(rng, drift=0.0):
+    """(n, periods, t, x, e): markers of v near 1 m/s and P near 5 W, noisy or not, v drifting by ``drift`` per s."""
+    n = int(rng.integers(3, 30))
+    periods = int(rng.integers(1, 5))
+    t = np.cumsum(rng.uniform(0.5, 1.5, n))
+    v = 1.0 + rng.choice([0.0, 1e-5, 1e-3]) * rng.normal(size=n) + drift * t
+    p = 5.0 + rng.choice([0.0, 1e-5, 1e-3]) * rng.normal(size=n)
+    x = np.concatenate([[0.0], np.cumsum(v[1:] * np.diff(t))])
+    e = np.concatenate([[0.0], np.cumsum(p[1:] * np.diff(t))])
+    return n, periods, t, x, e
+
+
 def test_stop_test_matches_its_twin():
     rng = np.random.default_rng(22)
     outcomes = set()
     for _ in range(400):
-        n = int(rng.integers(3, 30))
-        periods = int(rng.integers(1, 5))
-        t = np.cumsum(rng.uniform(0.5, 1.5, n))
-        v = 1.0 + rng.choice([0.0, 1e-5, 1e-3]) * rng.normal(size=n) + rng.choice([0.0, 1e-4]) * t
-        p = 5.0 + rng.choice([0.0, 1e-5, 1e-3]) * rng.normal(size=n)
-        x = np.concatenate([[0.0], np.cumsum(v[1:] * np.diff(t))])
-        e = np.concatenate([[0.0], np.cumsum(p[1:] * np.diff(t))])
+        n, periods, t, x, e = _random_markers(rng, drift=rng.choice([0.0, 1e-4]))
         t_cap = t[-1] + rng.choice([0.0, 5.0, 50.0])
         got = periodic_settled(_markers(t, x, e), n, periods, 1e-3, 1e-3, 1e-2, t_cap)
         assert got == periodic_settled_numpy(t, x, e, periods, 1e-3, 1e-3, 1e-2, t_cap)
         outcomes.add(got)
     assert outcomes == {True, False}  # both branches exercised
+
+
+def test_thesis_decision_matches_its_twin():
+    rng = np.random.default_rng(2215)
+    outcomes = set()
+    for _ in range(600):
+        n, periods, t, x, e = _random_markers(rng)
+        # thesis windows off the settled values by about the transient threshold (1e-2), near it and far from it
+        v_th, p_th = 1.0 * (1 + rng.choice([-1, 1]) * rng.uniform(0, 0.03)), 5.0 * (1 + rng.uniform(-0.03, 0.03))
+        transient_rtol = float(rng.choice([0.0, 1e-2]))
+        args = (periods, 1e-3, 1e-3, 1e-2, v_th, p_th, transient_rtol)
+        got = thesis_decided(_markers(t, x, e), n, *args)
+        assert got == thesis_decided_numpy(t, x, e, *args)
+        outcomes.add(got)
+    assert outcomes == {True, False}
 
 
 def test_a_slow_drift_is_not_settled_however_small_per_window():
@@ -60,6 +82,21 @@ def test_a_slow_drift_is_not_settled_however_small_per_window():
     e = x * 10.0
     assert not periodic_settled(_markers(t, x, e), 13, 4, 1e-3, 0.0, 0.0, 2.0)
     assert periodic_settled(_markers(t, x, e), 13, 4, 1e-3, 0.0, 0.0, t[-1])  # at its cap the check alone decides
+
+
+def test_thesis_mode_stops_once_its_status_is_decided():
+    # the thesis window at crossings 1..2: in the start-up transient of the heavy wheel, settled for the light one
+    g = four_spoke(150 * DEG, 0.1, segments_per_bar=15)
+    conds = [Conditions(**{**MARS, "mass": m}) for m in (20.0, 120.0)]
+    kw = dict(averaging="thesis", crossings=(1, 2))
+    full = sweep(g, conds, SolverSettings(**kw, stop_early=False))
+    stop = sweep(g, conds, SolverSettings(**kw))
+    assert list(full["status"]) == list(stop["status"]) == [Status.OK, Status.TRANSIENT]
+    for key in ("v_avg", "power_avg", "thesis_status", "thesis_v_avg", "thesis_power_avg", "t_first", "t_last"):
+        np.testing.assert_array_equal(stop[key], full[key])
+    # the exact mode's answer needs K successive passes; the thesis mode's status is decided at the first
+    exact = sweep(g, conds, SolverSettings(averaging="exact", crossings=(1, 2)))
+    assert (stop["n_rhs"] < exact["n_rhs"]).all() and (stop["n_rhs"] < 0.8 * full["n_rhs"]).all()
 
 
 @pytest.mark.parametrize("averaging", ["thesis", "exact"])

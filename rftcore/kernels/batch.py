@@ -43,6 +43,7 @@ from rftcore.kernels.layout import (
     S_STOP_P_FLOOR,
     S_STOP_PERIODS,
     S_STOP_RTOL,
+    S_STOP_THESIS_FIRST,
     S_STOP_V_FLOOR,
     S_T_END,
     S_THESIS_T_END,
@@ -143,6 +144,7 @@ def run_points(
         settings[S_STOP_V_FLOOR] = v_floor[i]
         settings[S_STOP_P_FLOOR] = p_floor[i]
         settings[S_STOP_CROSSING] = last[i]
+        settings[S_STOP_THESIS_FIRST] = first[i] if mode[i] == MODE_THESIS else 0
         code, n_lin, n_ev, _, n_steps, n_rhs, t_reached = integrate(
             y0[i],
             settings,

@@ -66,9 +66,11 @@ from rftcore.kernels.layout import (
     S_STOP_P_FLOOR,
     S_STOP_PERIODS,
     S_STOP_RTOL,
+    S_STOP_THESIS_FIRST,
     S_STOP_V_FLOOR,
     S_T_END,
     S_THESIS_T_END,
+    S_TRANSIENT_RTOL,
     S_V_LIMIT,
     S_Z_FLOOR,
     SANK,
@@ -77,7 +79,7 @@ from rftcore.kernels.layout import (
     STEP_UNDERFLOW,
     TIME_MARK_FRACTIONS,
 )
-from rftcore.kernels.steady import periodic_settled, settled_average
+from rftcore.kernels.steady import periodic_settled, settled_average, thesis_average, thesis_decided
 
 # Dormand-Prince 5(4), as in MATLAB's ode45 (and SciPy's RK45): stage s (0-based) is evaluated at t + C[s] h on
 # y + h sum_j A[s, j] K[j]; the 5th-order solution is y + h sum_j B[j] K[j], and K[6] = f(t + h, y_new) is the
@@ -424,26 +426,31 @@ def _record_fraction_marks(prev, cur, t_end, fractions, marks, j):
 def _periodic_stop(lin, n_lin, ev, n_ev, t, solver_row):
     """Whether a run may stop at time t (s): the values it stores are determined (issue 22, early stop).
 
-    The ev markers' average over the last S_STOP_PERIODS intervals is settled
-    (:func:`rftcore.kernels.steady.periodic_settled`: it passes the periodicity check and would stay within
-    steady_rtol up to the run's end, S_T_END), and the thesis window needs no more markers: its
-    crossing V (S_STOP_CROSSING lin markers) is found, or t is past S_THESIS_T_END (> 0), where V may not lie.
-    The caller stops once this holds at S_STOP_PERIODS successive markers: a single pass can be a transient's
-    (measured on the default sweeps: it turned 4% of the length study's no_steady_state points ok).
+    Returns 0 (go on), 1 (a pass: stop after S_STOP_PERIODS successive ones) or 2 (stop now).
+    The thesis window must need no more markers: its crossing V (S_STOP_CROSSING lin markers) is found, or t is
+    past S_THESIS_T_END (> 0), where V may not lie.  A pass: the ev markers' average over the last S_STOP_PERIODS
+    intervals is settled (:func:`rftcore.kernels.steady.periodic_settled`: it passes the periodicity check and
+    would stay within steady_rtol up to the run's end, S_T_END).  Successive passes are asked for because a single
+    one can be a transient's (measured on the default sweeps: it turned 4% of the length study's no_steady_state
+    points ok).  Stop now: thesis mode (S_STOP_THESIS_FIRST > 0) with the window complete, where the stored
+    averages are the window's and the settled one only decides their status, once that decision is made
+    (:func:`rftcore.kernels.steady.thesis_decided`).
     """
     periods = int(solver_row[S_STOP_PERIODS])
     thesis_t_end = solver_row[S_THESIS_T_END]
-    if n_lin < int(solver_row[S_STOP_CROSSING]) and not (thesis_t_end > 0.0 and t > thesis_t_end):
-        return False
-    return periodic_settled(
-        ev,
-        n_ev,
-        periods,
-        solver_row[S_STOP_RTOL],
-        solver_row[S_STOP_V_FLOOR],
-        solver_row[S_STOP_P_FLOOR],
-        solver_row[S_T_END],
-    )
+    last = int(solver_row[S_STOP_CROSSING])
+    if n_lin < last and not (thesis_t_end > 0.0 and t > thesis_t_end):
+        return 0
+    first = int(solver_row[S_STOP_THESIS_FIRST])
+    rtol, v_floor, p_floor = solver_row[S_STOP_RTOL], solver_row[S_STOP_V_FLOOR], solver_row[S_STOP_P_FLOOR]
+    if first > 0 and n_lin >= last and n_lin - lin.shape[0] < first:
+        th = thesis_average(lin, n_lin, first, last)
+        if th[0] == OK and not (thesis_t_end > 0.0 and th[6] > thesis_t_end):
+            transient_rtol = solver_row[S_TRANSIENT_RTOL]
+            if thesis_decided(ev, n_ev, periods, rtol, v_floor, p_floor, th[1], th[2], transient_rtol):
+                return 2
+    settled = periodic_settled(ev, n_ev, periods, rtol, v_floor, p_floor, solver_row[S_T_END])
+    return 1 if settled else 0
 
 
 @njit(cache=True, error_model="numpy")
@@ -680,7 +687,10 @@ def integrate(
         if stop_early and not done:
             if n_ev != n_ev_checked or n_lin != n_lin_checked:
                 n_ev_checked, n_lin_checked = n_ev, n_lin
-                if _periodic_stop(lin, n_lin, ev, n_ev, tnew, solver_row):
+                verdict = _periodic_stop(lin, n_lin, ev, n_ev, tnew, solver_row)
+                if verdict == 2:
+                    return OK, n_lin, n_ev, n_traj, n_steps, n_rhs, tnew
+                if verdict == 1:
                     n_passes += 1  # successive passes: every shift of the window agrees
                     if n_passes >= int(solver_row[S_STOP_PERIODS]):
                         return OK, n_lin, n_ev, n_traj, n_steps, n_rhs, tnew

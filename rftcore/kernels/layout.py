@@ -42,7 +42,8 @@ S_STOP_RTOL = 15  # that check's relative tolerance (steady_rtol)
 S_STOP_V_FLOOR = 16  # m/s, its floor on |v|
 S_STOP_P_FLOOR = 17  # W, its floor on |P|
 S_STOP_CROSSING = 18  # lin markers the thesis window needs (crossing V) before a stop, unless t > S_THESIS_T_END > 0
-N_SOLVER = 19
+S_STOP_THESIS_FIRST = 19  # thesis mode: the window's first lin marker U (its averages are stored); 0: exact mode
+N_SOLVER = 20
 
 # Marker columns (rows of the lin / ev ring buffers, float64[n_max, N_MARKER]).
 M_T = 0  # s, time of the upward v_z crossing

@@ -168,6 +168,38 @@ STOP_MARGIN = 0.5
 
 
 @njit(cache=True, error_model="numpy")
+def _stop_windows(markers, n_markers, periods, steady_rtol, v_floor, p_floor):
+    """The periodicity check of :func:`exact_average` at STOP_MARGIN x steady_rtol, for the early stop.
+
+    Returns (passes, v m/s, p W, |v drift|, |p drift|, v_tol, p_tol, t_last s, spacing s): the last window's
+    averages, the drifts (last window minus the one before) and their tolerances STOP_MARGIN steady_rtol (|value|
+    + floor), the last marker's time and the time between the two windows' centres.  ``passes`` is False with
+    too few markers or where a drift exceeds its tolerance.
+    """
+    nan = math.nan
+    cap = markers.shape[0]
+    if n_markers < 2 * periods + 1 or 2 * periods + 1 > cap:
+        return False, nan, nan, nan, nan, nan, nan, nan, nan
+    last = n_markers - 1
+    mid = last - periods
+    v, p, _, _, t_mid, t_last = _window(markers, mid, last)
+    v_prev, p_prev, _, _, t_first, _ = _window(markers, mid - periods, mid)
+    v_tol = STOP_MARGIN * steady_rtol * (abs(v) + v_floor)
+    p_tol = STOP_MARGIN * steady_rtol * (abs(p) + p_floor)
+    v_drift = abs(v - v_prev)
+    p_drift = abs(p - p_prev)
+    passes = v_drift <= v_tol and p_drift <= p_tol
+    return passes, v, p, v_drift, p_drift, v_tol, p_tol, t_last, 0.5 * (t_last - t_first)
+
+
+@njit(cache=True, error_model="numpy")
+def _drift_to_cap_ok(v_drift, p_drift, v_tol, p_tol, t_last, spacing, t_cap):
+    """Whether the drifts, continued at their rate per window spacing up to ``t_cap``, stay within tolerance."""
+    reach = max(0.0, t_cap - t_last) / spacing
+    return v_drift * reach <= v_tol and p_drift * reach <= p_tol
+
+
+@njit(cache=True, error_model="numpy")
 def periodic_settled(markers, n_markers, periods, steady_rtol, v_floor, p_floor, t_cap):
     """Whether the average of :func:`exact_average` is settled, so that a run may stop at its last marker.
 
@@ -181,17 +213,43 @@ def periodic_settled(markers, n_markers, periods, steady_rtol, v_floor, p_floor,
     short intervals (a polygon's segment crossings) cannot hide a slow approach.  The integrator stops only after
     ``periods`` successive markers pass (every shift of the window agrees), see integrator._periodic_stop.
     """
-    cap = markers.shape[0]
-    if n_markers < 2 * periods + 1 or 2 * periods + 1 > cap:
+    passes, _, _, v_drift, p_drift, v_tol, p_tol, t_last, spacing = _stop_windows(
+        markers, n_markers, periods, steady_rtol, v_floor, p_floor
+    )
+    return passes and _drift_to_cap_ok(v_drift, p_drift, v_tol, p_tol, t_last, spacing, t_cap)
+
+
+#: How far (in steady_rtol x the settled value) the thesis window must lie from thesis_check's threshold for the
+#: thesis-mode stop to take its TRANSIENT decision as made.
+DECISION_MARGIN = 2.0
+
+
+@njit(cache=True, error_model="numpy")
+def _side(value_thesis, value, floor, transient_rtol, steady_rtol):
+    """+1 where the thesis window is clearly transient in this quantity, -1 clearly not, 0 too close to tell."""
+    scale = abs(value) + floor
+    gap = abs(value_thesis - value) - transient_rtol * scale
+    if gap > DECISION_MARGIN * steady_rtol * scale:
+        return 1
+    if gap < -DECISION_MARGIN * steady_rtol * scale:
+        return -1
+    return 0
+
+
+@njit(cache=True, error_model="numpy")
+def thesis_decided(markers, n_markers, periods, steady_rtol, v_floor, p_floor, v_thesis, p_thesis, transient_rtol):
+    """Thesis mode: whether a run whose thesis window (``v_thesis`` m/s, ``p_thesis`` W) is complete may stop now.
+
+    Its stored averages are the window's, already fixed; the settled average only confirms that the motion
+    settles and decides :func:`thesis_check`'s TRANSIENT flag.  True when the periodicity check (arguments as for
+    :func:`periodic_settled`) passes at STOP_MARGIN x steady_rtol and the window lies more than DECISION_MARGIN x
+    steady_rtol of the settled value from the flag's threshold (for v or P transient; for both, not).
+    """
+    passes, v, p, _, _, _, _, _, _ = _stop_windows(markers, n_markers, periods, steady_rtol, v_floor, p_floor)
+    if not passes:
         return False
-    last = n_markers - 1
-    mid = last - periods
-    v, p, _, _, t_mid, t_last = _window(markers, mid, last)
-    v_prev, p_prev, _, _, t_first, _ = _window(markers, mid - periods, mid)
-    v_tol = STOP_MARGIN * steady_rtol * (abs(v) + v_floor)
-    p_tol = STOP_MARGIN * steady_rtol * (abs(p) + p_floor)
-    if abs(v - v_prev) > v_tol or abs(p - p_prev) > p_tol:
-        return False
-    # the two windows' centres are (t_last - t_first) / 2 apart
-    reach = max(0.0, t_cap - t_last) / (0.5 * (t_last - t_first))
-    return abs(v - v_prev) * reach <= v_tol and abs(p - p_prev) * reach <= p_tol
+    if transient_rtol <= 0.0:
+        return True
+    v_side = _side(v_thesis, v, v_floor, transient_rtol, steady_rtol)
+    p_side = _side(p_thesis, p, p_floor, transient_rtol, steady_rtol)
+    return v_side > 0 or p_side > 0 or (v_side < 0 and p_side < 0)
