@@ -138,21 +138,23 @@ def main():
         f"ns per segment evaluation: {t_kernel / (n_rhs * geometry.n_segments) * 1e9:.2f} "
         f"({geometry.n_segments} segments, integrator overhead included)"
     )
-    # The end-to-end Mars point in exact mode (its default duration, 8 turns as the cap): each point stops once
-    # its answers are determined (SolverSettings.stop_early, docs/model.md "Early stop") against the full run.
-    exact = {}
-    for stop_early in (False, True):
-        exact_solver = SolverSettings(averaging="exact", stop_early=stop_early)
-        sweep(geometry, conditions, exact_solver)
-        t, row = best_of(lambda s=exact_solver: sweep(geometry, conditions, s), 5)
-        exact[stop_early] = (t, row)
-    (t_full, full), (t_stop, stop) = exact[False], exact[True]
-    print(
-        f"exact-mode Mars point, end to end: full {full['n_rhs'][0]} RHS calls {t_full * 1e3:.2f} ms, "
-        f"stopped early {stop['n_rhs'][0]} RHS calls {t_stop * 1e3:.2f} ms "
-        f"(t {full['t_reached'][0]:.1f} -> {stop['t_reached'][0]:.1f} s; {t_full / t_stop:.1f}x); "
-        f"v {full['v_avg'][0]:.7f} -> {stop['v_avg'][0]:.7f} m/s, status {full['status'][0]} -> {stop['status'][0]}"
-    )
+    # The end-to-end Mars point in exact and in thesis mode (its default duration, 8 turns as the cap): each point
+    # stops once its answers are determined (SolverSettings.stop_early, docs/model.md "Early stop") against the
+    # full run.
+    for averaging in ("exact", "thesis"):
+        runs = {}
+        for stop_early in (False, True):
+            mode_solver = SolverSettings(averaging=averaging, stop_early=stop_early)
+            sweep(geometry, conditions, mode_solver)
+            runs[stop_early] = best_of(lambda s=mode_solver: sweep(geometry, conditions, s), 5)
+        (t_full, full), (t_stop, stop) = runs[False], runs[True]
+        print(
+            f"{averaging}-mode Mars point, end to end: full {full['n_rhs'][0]} RHS calls {t_full * 1e3:.2f} ms, "
+            f"stopped early {stop['n_rhs'][0]} RHS calls {t_stop * 1e3:.2f} ms "
+            f"(t {full['t_reached'][0]:.1f} -> {stop['t_reached'][0]:.1f} s; {t_full / t_stop:.1f}x); "
+            f"v {full['v_avg'][0]:.7f} -> {stop['v_avg'][0]:.7f} m/s, status {full['status'][0]} -> "
+            f"{stop['status'][0]}"
+        )
     # a batch: 64 bend angles on all threads
     geoms = [four_spoke(th * DEG, 0.1) for th in np.linspace(90, 270, 64)]
     for threads in (1, 2):

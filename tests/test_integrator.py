@@ -11,7 +11,7 @@ from rftcore import Conditions, SolverSettings, simulate
 from rftcore.api.packing import pack
 from rftcore.api.trajectory import run_path
 from rftcore.kernels.batch import run_trajectory
-from rftcore.kernels.integrator import _BI
+from rftcore.kernels.integrator import _BI, _lowest_depth
 from rftcore.kernels.layout import M_T, N_SOLVER, S_ATOL, S_MAX_STEPS, S_REFINE, S_RTOL, S_T_END, S_Z_FLOOR
 from rftcore.model.geometry import WheelGeometry
 
@@ -20,6 +20,19 @@ def test_continuous_extension_ends_on_the_fifth_order_step():
     # ntrp45 at s = 1 must reproduce ynew = y + h sum b_j K_j
     b = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
     np.testing.assert_allclose(_BI.sum(axis=1), b, atol=1e-15)
+
+
+@pytest.mark.parametrize("n_body", [1, 3, 4, 7, 12, 201])
+def test_lowest_depth_matches_its_twin(n_body):
+    # the depth of the lowest body vertex (the sinkage average's integrand), bit for bit: the kernel keeps four
+    # running minima, the twin takes one
+    rng = np.random.default_rng(n_body)
+    for _ in range(50):
+        x, z = rng.normal(0.0, 0.2, (2, n_body))
+        t, omega, z_axle = rng.uniform(0, 10), rng.uniform(-8, 8), rng.uniform(-0.2, 0.3)
+        c, s = math.cos(omega * t), math.sin(omega * t)
+        twin = max(0.0, -(z_axle + np.min(-s * x + c * z)))
+        assert _lowest_depth(t, np.array([0.0, 0.0, 0.0, z_axle, 0.0]), x, z, omega) == twin
 
 
 def sliding_plate():

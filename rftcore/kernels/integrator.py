@@ -156,11 +156,24 @@ def _lowest_depth(t, state, body_x, body_z, omega):
     """
     c = math.cos(omega * t)
     s = math.sin(omega * t)
-    zmin = math.inf
-    for i in range(body_x.shape[0]):
-        rz = -s * body_x[i] + c * body_z[i]
-        if rz < zmin:
-            zmin = rz
+    # Four running minima, not one: a single compare chain made this 13% of a 200-vertex superball's run.  A
+    # minimum is exact, so the order in which the vertices are compared does not change it.
+    m0 = m1 = m2 = m3 = math.inf
+    n = body_x.shape[0]
+    n4 = n - n % 4
+    for i in range(0, n4, 4):
+        r0 = -s * body_x[i] + c * body_z[i]
+        r1 = -s * body_x[i + 1] + c * body_z[i + 1]
+        r2 = -s * body_x[i + 2] + c * body_z[i + 2]
+        r3 = -s * body_x[i + 3] + c * body_z[i + 3]
+        m0 = r0 if r0 < m0 else m0
+        m1 = r1 if r1 < m1 else m1
+        m2 = r2 if r2 < m2 else m2
+        m3 = r3 if r3 < m3 else m3
+    for i in range(n4, n):
+        r0 = -s * body_x[i] + c * body_z[i]
+        m0 = r0 if r0 < m0 else m0
+    zmin = min(min(m0, m1), min(m2, m3))
     return max(0.0, -(state[3] + zmin))
 
 
