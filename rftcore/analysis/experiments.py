@@ -57,7 +57,7 @@ CYLINDER_SEGMENTS = 200
 
 #: Cylinders settle in power only after about one turn (a crossing-3..6 window would sit in the transient and
 #: bias P by ~4%), so they are averaged in exact mode over two turns (three give the same digits); rtol 1e-3 gives
-#: the same averages as A.1's 1e-4 to 1e-8 and 5x fewer steps near zero slip.  Settled points need at most 83,000
+#: the same averages as A.1's 1e-4 to 1e-8 and 5x fewer steps near zero slip.  Settled points need at most 84,036
 #: steps (the 315 ok points of the eight default lines); at zero slip the lowest segments stick (the force direction
 #: flips with their velocity), the step collapses and the budget ends the point as step_budget instead of spending
 #: minutes on it.  Those 16 points spent 42% of the lines' steps at a 150,000 budget, hence 100,000.
