@@ -4,7 +4,7 @@
 - thesis-mode averages bit-identical with and without the early stop, exact-mode averages within steady_rtol;
 - thesis mode stops as soon as its status is decided, ahead of the exact mode's K successive passes;
 - points that share a geometry share its packed arrays, with the same numbers as unshared copies;
-- the thread split (api.simulation.run_blocks) covers every point once.
+- the thread split (api.simulation.run_blocks) covers every point once; parallel_map keeps the items' order.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from reference import periodic_settled_numpy, thesis_decided_numpy
 
 from rftcore import Conditions, SolverSettings, Status, four_spoke, superball, sweep
 from rftcore.api.packing import pack
-from rftcore.api.simulation import run_blocks
+from rftcore.api.simulation import parallel_map, run_blocks
 from rftcore.kernels.layout import M_E, M_T, M_X, N_MARKER
 from rftcore.kernels.steady import periodic_settled, thesis_decided
 
@@ -151,6 +151,25 @@ def test_the_thread_split_covers_every_point_once(threads, block):
     finish = run_blocks(n, threads, work, block)
     assert len(finish) == threads and all(math.isfinite(f) for f in finish)
     assert (seen == 1).all()
+
+
+@pytest.mark.parametrize("threads", [1, 2, 3])
+def test_parallel_map_returns_the_results_in_the_items_order(threads):
+    items = list(range(7))
+    done = []
+    second_done = threading.Event()
+
+    def work(i):
+        if i == 0 and threads > 1:  # the first item finishes only after the second: they run side by side
+            assert second_done.wait(10.0)
+        done.append(i)
+        if i == 1:
+            second_done.set()
+        return i * i
+
+    assert parallel_map(work, items, threads) == [i * i for i in items]
+    assert sorted(done) == items
+    assert done.index(1) < done.index(0) if threads > 1 else done == items
 
 
 def test_a_wheel_without_periods_stops_at_a_settled_checkpoint():

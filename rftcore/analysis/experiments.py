@@ -38,7 +38,7 @@ import xarray as xr
 
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.similarity import ScaleFactors
-from rftcore.api.simulation import sweep
+from rftcore.api.simulation import parallel_map, sweep
 from rftcore.api.trajectory import trajectory_dataset
 from rftcore.model.geometry import WheelGeometry, cylinder, four_spoke, open_rim_cylinder
 from rftcore.model.media import GENERIC_SAND, THESIS_ZETA_HAT, Medium
@@ -502,44 +502,46 @@ def cylinder_treatments(
     smoothings=(3e-2, 1e-2),
     n_segments: int = CYLINDER_SEGMENTS,
     duration: float | None = None,
+    threads: int = 1,
 ) -> list[dict]:
     """Evidence for the cylinder treatment: one condition under each contact rule.
 
     ``thesis rule`` (solid, n.v > 0 step), ``ramp eps`` (solid, contact_smoothing
     eps m/s) and ``open rim``.  The ramps reach no periodic state with crossings,
     so every row is the mean over the second half of a ``duration`` run (two
-    turns by default) from the trajectory: v = dx/dt, P = dE/dt.
+    turns by default) from the trajectory: v = dx/dt, P = dE/dt.  The runs share
+    ``threads`` threads; ``seconds`` is each run's own wall time.
     """
     duration = duration or 4.0 * math.pi / wheel.omega
     solid = cylinder(wheel.length, n_segments)
     cases = [("thesis rule", solid, 0.0)] + [(f"ramp {eps:g} m/s", solid, eps) for eps in smoothings]
     cases.append(("open rim", open_rim_cylinder(wheel.length, n_segments), 0.0))
-    rows = []
-    for name, geometry, eps in cases:
-        # the thesis rule chatters from the first millisecond: a small budget shows it as well as a large one
-        budget = 50_000 if name == "thesis rule" else 400_000
-        solver = SolverSettings(duration=duration, contact_smoothing=eps, max_steps=budget)
-        t0 = time.perf_counter()
-        tr = trajectory_dataset(geometry, wheel.conditions(load, drawbar), solver)
-        t, x, e, z = (tr[k].values for k in ("time", "x", "energy", "z"))
-        half = t >= 0.5 * t[-1]
-        span = t[-1] - t[half][0] if half.sum() > 1 else math.nan
-        status = Status(int(tr.attrs["integration_status"])).name.lower()
-        rows.append(
-            {
-                "treatment": name,
-                "contact_smoothing": eps,
-                "integration_status": status,
-                "t_reached": float(t[-1]),
-                "v": float((x[-1] - x[half][0]) / span),
-                "power": float((e[-1] - e[half][0]) / span),
-                "axle_z_end": float(z[-1]),
-                "axle_vz_second_half": float((z[-1] - z[half][0]) / span),
-                "no_slip_speed": wheel.omega * wheel.length,
-                "seconds": time.perf_counter() - t0,
-            }
-        )
-    return rows
+    return parallel_map(lambda case: _treatment_row(wheel, load, drawbar, duration, *case), cases, threads)
+
+
+def _treatment_row(wheel, load, drawbar, duration, name, geometry, eps) -> dict:
+    """One row of :func:`cylinder_treatments`."""
+    # the thesis rule chatters from the first millisecond: a small budget shows it as well as a large one
+    budget = 50_000 if name == "thesis rule" else 400_000
+    solver = SolverSettings(duration=duration, contact_smoothing=eps, max_steps=budget)
+    t0 = time.perf_counter()
+    tr = trajectory_dataset(geometry, wheel.conditions(load, drawbar), solver)
+    t, x, e, z = (tr[k].values for k in ("time", "x", "energy", "z"))
+    half = t >= 0.5 * t[-1]
+    span = t[-1] - t[half][0] if half.sum() > 1 else math.nan
+    status = Status(int(tr.attrs["integration_status"])).name.lower()
+    return {
+        "treatment": name,
+        "contact_smoothing": eps,
+        "integration_status": status,
+        "t_reached": float(t[-1]),
+        "v": float((x[-1] - x[half][0]) / span),
+        "power": float((e[-1] - e[half][0]) / span),
+        "axle_z_end": float(z[-1]),
+        "axle_vz_second_half": float((z[-1] - z[half][0]) / span),
+        "no_slip_speed": wheel.omega * wheel.length,
+        "seconds": time.perf_counter() - t0,
+    }
 
 
 # --------------------------------------------------------------------------- the whole chapter
@@ -705,7 +707,9 @@ def experiment_predictions(
     evidence = None
     if treatments:
         t0 = time.perf_counter()
-        evidence = cylinder_treatments(wheels["cylinder_small"], 54.0, 0.0, n_segments=cylinder_segments)
+        evidence = cylinder_treatments(
+            wheels["cylinder_small"], 54.0, 0.0, n_segments=cylinder_segments, threads=threads
+        )
         _log(f"cylinder treatments: {len(evidence)} runs in {time.perf_counter() - t0:.1f} s")
 
     return {

@@ -17,7 +17,6 @@ import math
 import sys
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import xarray as xr
@@ -33,7 +32,7 @@ from rftcore.analysis.engine_tables import (
 )
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.similarity import ScaleFactors, SimilarPair, dimensionless_groups, similar_conditions, similar_system
-from rftcore.api.simulation import simulate
+from rftcore.api.simulation import parallel_map, simulate
 from rftcore.api.trajectory import trajectory_dataset
 from rftcore.model.geometry import four_spoke, open_rim_cylinder, superball
 from rftcore.model.media import GENERIC_SAND
@@ -56,15 +55,6 @@ def timed(task, group: str, cpu: dict, lock: threading.Lock):
         return out
 
     return run
-
-
-def parallel(tasks: list, threads: int) -> list:
-    """Run zero-argument callables on ``threads`` threads (the kernels release the GIL); results in order."""
-    if threads <= 1 or len(tasks) <= 1:
-        return [task() for task in tasks]
-    with ThreadPoolExecutor(max_workers=threads) as pool:
-        futures = [pool.submit(task) for task in tasks]
-        return [f.result() for f in futures]
 
 
 # --------------------------------------------------------------------------- solver settings
@@ -359,7 +349,7 @@ def trajectory_comparison(sec: dict, threads: int = 1) -> xr.Dataset:
         eg, ec = table_2_3(a)["earth"]
         runs[("earth", name)] = (eg, ec, solver)
     keys = list(runs)
-    data = dict(zip(keys, parallel([lambda r=runs[k]: trajectory_dataset(*r) for k in keys], threads)))
+    data = dict(zip(keys, parallel_map(lambda k: trajectory_dataset(*runs[k]), keys, threads)))
     t_end = thesis.resolved_duration(mars_c.omega)
     times = np.linspace(0.0, t_end, sec["figure_points"])
     mars = {tol: _on_times(data[("mars", tol)], mars_c, times) for tol in ("thesis", "fine")}
@@ -452,7 +442,7 @@ def scaling_runs(sec: dict, threads: int = 1) -> dict:
         f"tolerances, {len(cyl_cases)} cylinder pairs"
     )
     t0 = time.perf_counter()
-    results = parallel(tasks, threads)
+    results = parallel_map(lambda task: task(), tasks, threads)
     timings["simulations (Table 2.4, collapse, cylinder), wall"] = time.perf_counter() - t0
     timings.update({f"{k}, CPU": v for k, v in cpu.items()})
     _log("simulations done", t_start)

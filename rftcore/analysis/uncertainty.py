@@ -15,7 +15,6 @@ quantiles are the outputs at those nodes, so the 68% band is the range over the 
 from __future__ import annotations
 
 import math
-from concurrent.futures import ThreadPoolExecutor
 from itertools import product
 
 import numpy as np
@@ -24,6 +23,7 @@ from rftcore.analysis.design_optimisation import DesignProblem, optimise
 from rftcore.analysis.engine_tables import EXACT_SCALE_A, SCALE_A, THESIS, table_2_4
 from rftcore.analysis.experiments import load_results, load_wheels, predict_points
 from rftcore.api.settings import Conditions, SolverSettings
+from rftcore.api.simulation import parallel_map
 from rftcore.model.media import GENERIC_SAND
 from rftcore.model.units import DEG
 
@@ -68,13 +68,6 @@ def band(values, probabilities=DEFAULT_PROBABILITIES) -> dict:
     }
 
 
-def _parallel(function, tasks, threads):
-    if threads > 1:
-        with ThreadPoolExecutor(max_workers=threads) as pool:
-            return list(pool.map(function, tasks))
-    return [function(t) for t in tasks]
-
-
 def table_2_4_bands(
     solver: SolverSettings, tight: SolverSettings, probabilities=DEFAULT_PROBABILITIES, threads: int = 1
 ) -> tuple[list[dict], list[dict]]:
@@ -82,8 +75,8 @@ def table_2_4_bands(
     (A = 9.81 / 3.71 exactly, ``tight`` tolerances: it must stay at the integrator's error for every zeta)."""
     factors = zeta_factors(probabilities)
     media = [GENERIC_SAND.with_zeta_hat(GENERIC_SAND.zeta_hat * f) for f in factors]
-    records = _parallel(lambda m: table_2_4(solver, (SCALE_A,), medium=m)[0], media, threads)
-    exact = _parallel(lambda m: table_2_4(tight, (EXACT_SCALE_A,), medium=m)[0], media, threads)
+    records = parallel_map(lambda m: table_2_4(solver, (SCALE_A,), medium=m)[0], media, threads)
+    exact = parallel_map(lambda m: table_2_4(tight, (EXACT_SCALE_A,), medium=m)[0], media, threads)
     rows = []
     for case in ("mars", "expected_earth", "earth"):
         for idx, (quantity, unit) in enumerate((("v_avg", "m/s"), ("power_avg", "W"))):
@@ -147,7 +140,7 @@ def optimum_angle_bands(
 
     objectives = ("v", "max_power")
     tasks = list(product(factors, values, omegas, objectives))
-    angles = np.array(_parallel(one, tasks, threads)).reshape(len(factors), len(values), len(omegas), 2)
+    angles = np.array(parallel_map(one, tasks, threads)).reshape(len(factors), len(values), len(omegas), 2)
     mean = np.nanmean(angles, axis=2) / DEG  # (node, value, objective)
     rows = []
     for j, value in enumerate(values):
@@ -183,7 +176,7 @@ def chapter_3_bands(
             medium = GENERIC_SAND.with_zeta_hat(GENERIC_SAND.zeta_hat * f)
             return predict_points(specs[wheel], loads, drawbars, "thesis", medium)
 
-        out = _parallel(predict, factors, threads)
+        out = parallel_map(predict, factors, threads)
         v = np.array([o["v_avg"] for o in out])
         p = np.array([o["power_avg"] for o in out])
         curves[wheel] = {"measured": measured, "v": v, "power": p}

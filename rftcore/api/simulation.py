@@ -145,6 +145,19 @@ def run_blocks(n: int, threads: int, work, block: int | None = None) -> list[flo
         return list(pool.map(lambda _: worker(), range(threads)))
 
 
+def parallel_map(function, items, threads: int) -> list:
+    """``[function(item) for item in items]`` on ``threads`` threads (the kernels release the GIL), in order.
+
+    For a handful of whole runs (trajectories, tables) rather than the points of one sweep (:func:`run_blocks`);
+    the results do not depend on ``threads``.
+    """
+    items = list(items)
+    if threads <= 1 or len(items) <= 1:
+        return [function(item) for item in items]
+    with ThreadPoolExecutor(max_workers=min(threads, len(items))) as pool:
+        return list(pool.map(function, items))
+
+
 def sweep(
     geometries,
     conditions,
