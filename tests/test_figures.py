@@ -1,14 +1,16 @@
 """Figures: small multiples per group value, plain labels, human legends, light transient marks, titles apart."""
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 import xarray as xr
+from matplotlib.image import imread
 from matplotlib.text import Text
 
 from rftcore.analysis.experiments import MODEL_LONG_NAMES, MODELS, load_wheels
 from rftcore.output.figures.contours import contour_panel, plain, small_multiples
 from rftcore.output.figures.experiments import line_plot
-from rftcore.output.figures.style import new_figure
+from rftcore.output.figures.style import STYLE, new_figure, save_figure
 
 
 def _cube(group="mass", values=(68.0, 150.0, 1200.0)):
@@ -98,3 +100,17 @@ def test_line_figure_legends_use_words_and_the_title_clears_the_panel_titles():
     for ax in fig.axes:
         assert not title.overlaps(ax.title.get_window_extent(renderer)), ax.get_title()
         assert title.y0 >= ax.title.get_window_extent(renderer).y1 - 1
+
+
+def test_save_figure_writes_the_png_matplotlibs_tight_savefig_writes(tmp_path):
+    """save_figure lays the figure out once and crops it once; the PNG is that of savefig(bbox_inches="tight")."""
+    cube = _cube()
+    made = [small_multiples(cube, "mass", title="by mass")[0] for _ in range(2)]
+    for fig in made:
+        fig.axes[0].legend(handles=fig.axes[0].plot([0, 1], [0, 1], label="a line"))
+    save_figure(made[0], tmp_path / "ours")
+    with plt.rc_context(STYLE):
+        made[1].savefig(tmp_path / "theirs.png", dpi=STYLE["savefig.dpi"], bbox_inches="tight")
+    ours, theirs = imread(tmp_path / "ours.png"), imread(tmp_path / "theirs.png")
+    assert ours.shape == theirs.shape and (ours == theirs).all()
+    assert (tmp_path / "ours.pdf").stat().st_size > 0

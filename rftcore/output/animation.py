@@ -262,7 +262,7 @@ def _draw_frames(
     artists["marker"] = ax.plot([], [], color="0.3", lw=1.2, zorder=3)[0] if frames.solid else None
     artists["axle"] = ax.plot([], [], "o", color="k", ms=3.5, zorder=7)[0]
     artists["trail"] = ax.plot([], [], ":", color="0.35", lw=1.0, zorder=2)[0]
-    artists["title"] = ax.set_title("")
+    artists["title"] = ax.set_title("", y=1.0)
     ax.legend(
         handles=[
             Line2D([], [], color="tab:red", lw=2, label=f"velocity (x {velocity_scale:.3g} s)"),

@@ -50,6 +50,8 @@ def save_figure(fig, stem) -> list[Path]:
 
     The layout and the tight bounding box are found once, at the PNG's dpi, and every format reuses them:
     ``bbox_inches="tight"`` per format drew each figure twice for each file (the length study: 9.2 -> 6.6 s).
+    The layout engine runs by itself, not inside a draw that renders nothing (length study's figures: a further
+    0.88x); the PNG is that of ``savefig(bbox_inches="tight")``, pixel for pixel (tests/test_figures.py).
     """
     stem = Path(stem)
     if stem.suffix[1:] in FIGURE_FORMATS:
@@ -59,7 +61,9 @@ def save_figure(fig, stem) -> list[Path]:
     plt = _pyplot()
     with plt.rc_context(STYLE):
         fig.set_dpi(STYLE["savefig.dpi"])
-        fig.draw_without_rendering()  # runs the layout engine
+        engine = fig.get_layout_engine()
+        if engine is not None:  # the layout alone: a whole draw only to run it cost ~0.5 s a study
+            engine.execute(fig)
         # None, not "none": a placeholder engine would still make every savefig draw the figure once more.
         fig.set_layout_engine(None)
         pad = plt.rcParams["savefig.pad_inches"]
