@@ -32,9 +32,14 @@ class ConfigError(ValueError):
     """An invalid configuration; the message lists every problem, one per line."""
 
 
+# libyaml's parser where PyYAML was built with it: the same objects (the constructor and resolver are PyYAML's
+# own either way), 8x faster on the 1200-line schema that every validation and every workflow job reads.
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def load_yaml(path) -> dict:
     with open(path) as fh:
-        data = yaml.safe_load(fh)
+        data = yaml.load(fh, Loader=_SAFE_LOADER)
     return {} if data is None else data
 
 

@@ -129,3 +129,21 @@ def test_named_files_are_found_and_their_contents_digested(tmp_path):
     assert file_digests({"design": "outline", "file": str(tmp_path / "gone.csv")}) == {
         str(tmp_path / "gone.csv"): "missing"
     }
+
+
+SHIPPED_YAML = sorted(
+    str(p.relative_to(ROOT)) for p in [*ROOT.glob("config/*.yaml"), SCHEMA, *ROOT.glob("profiles/*/*.yaml")]
+)
+
+
+@pytest.mark.parametrize("path", SHIPPED_YAML)
+def test_load_yaml_gives_what_pyyamls_pure_python_safe_loader_gives(path):
+    # load_yaml takes libyaml's parser where PyYAML has it; the objects must be those of yaml.safe_load's own
+    import yaml
+
+    from rftcore.config import load_yaml
+
+    with open(ROOT / path) as fh:
+        expected = yaml.load(fh, Loader=yaml.SafeLoader)
+    got = load_yaml(ROOT / path)
+    assert got == expected and repr(got) == repr(expected)  # repr: key order and int/float types too
