@@ -192,8 +192,7 @@ def test_cli_optimise_bad_flags_exit_2_naming_them(capsys, extra, message):
 
 
 def test_cube_spec_recovers_the_sweep():
-    from rftcore.analysis.design_optimisation import cube_spec
-    from rftcore.api.cubes import merge_chunks
+    from rftcore.api.cubes import cube_spec, merge_chunks
 
     spec = sweep_spec("four_spoke", validate_config({"four_spoke": {"omega": [4.0, 5.0]}}, SCHEMA))
     small = type(spec)(**{**spec.__dict__, "dims": {"bend_angle": spec.dims["bend_angle"][:2], "omega": [4.0, 5.0]}})

@@ -11,7 +11,6 @@ log rtol) over the runs at most half as fine as the reference (error ~ n^-p).
 
 from __future__ import annotations
 
-import json
 import math
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
@@ -19,7 +18,7 @@ from dataclasses import replace
 import numpy as np
 import xarray as xr
 
-from rftcore.api.cubes import SweepSpec, merge_chunks, run_chunk
+from rftcore.api.cubes import cube_spec, merge_chunks, run_chunk
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import sweep
 from rftcore.model.media import MEDIA
@@ -197,24 +196,19 @@ def summary_rows(ds: xr.Dataset) -> list[dict]:
     return rows
 
 
-def cube_solver(cube: xr.Dataset) -> SolverSettings:
-    """The solver settings a sweep cube was run with (its ``solver_json`` attribute, api.cubes)."""
-    stored = json.loads(cube.attrs["solver_json"])
-    return SolverSettings(**{k: (tuple(v) if k == "crossings" else v) for k, v in stored.items()}).validate()
-
-
 def table_2_1_cube(length_cube: xr.Dataset, length: float, bend_angles, factor: int, threads: int = 1) -> xr.Dataset:
     """The length study's cube at L = ``length`` (bend angle x omega) run again with ``factor`` x its segments per
     bar over ``bend_angles`` (rad), with its solver, fixed parameters, medium and gravity (the cube's attributes)."""
-    fixed = json.loads(length_cube.attrs["fixed_parameters_json"])
-    spec = SweepSpec(
+    base = cube_spec(length_cube)
+    spec = replace(
+        base,
         study="convergence",
-        design="four-spoke",
         dims={"bend_angle": np.asarray(bend_angles, dtype=np.float64), "omega": length_cube["omega"].values},
-        fixed={**fixed, "length": float(length), "segments_per_bar": int(fixed["segments_per_bar"]) * int(factor)},
-        solver=cube_solver(length_cube),
-        medium=length_cube.attrs["medium"],
-        gravity=float(length_cube.attrs["gravity_m_s2"]),
+        fixed={
+            **base.fixed,
+            "length": float(length),
+            "segments_per_bar": int(base.fixed["segments_per_bar"]) * int(factor),
+        },
     )
     return merge_chunks(spec, [run_chunk(spec, 0, spec.n_points, threads=threads, progress=False)])
 

@@ -17,7 +17,6 @@ infeasible: it never wins and never raises.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 
@@ -143,22 +142,6 @@ def spec_problem(spec: SweepSpec, bounds: dict, **values) -> DesignProblem:
     )
     fixed = {k: p[k] for k in DESIGN_DEFAULTS[spec.design] if k in p and k not in bounds}
     return DesignProblem(spec.design, dict(bounds), conditions, fixed, spec.solver)
-
-
-def cube_spec(cube: xr.Dataset) -> SweepSpec:
-    """The sweep that made a cube, from its coordinates and attributes (fixed values, solver, medium, gravity)."""
-    solver = json.loads(cube.attrs["solver_json"])
-    solver["crossings"] = tuple(solver["crossings"])
-    dims = {d: cube[d].values for d in cube["v_avg"].dims}
-    return SweepSpec(
-        study=cube.attrs["study"],
-        design=cube.attrs["design"],
-        dims=dims,
-        fixed=json.loads(cube.attrs["fixed_parameters_json"]),
-        solver=SolverSettings(**solver).validate(),
-        medium=cube.attrs["medium"],
-        gravity=float(cube.attrs["gravity_m_s2"]),
-    )
 
 
 class Evaluator:

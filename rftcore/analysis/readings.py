@@ -7,7 +7,6 @@ four-spoke tangency works on the study's cube.  SI inside; degrees only in the r
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
@@ -16,6 +15,7 @@ import xarray as xr
 from rftcore import thesis
 from rftcore.analysis.optima import MODE_VARIABLES, extremum_coordinate, tangency_points, tangency_sine
 from rftcore.analysis.variational import euler_lagrange_curve, pulled_tread_optimum
+from rftcore.api.cubes import cube_spec
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import sweep
 from rftcore.model.geometry import (
@@ -338,22 +338,14 @@ def pulled_reading_rows(curves: xr.Dataset, pulled: xr.Dataset) -> list[dict]:
     return rows
 
 
-def cube_solver(cube: xr.Dataset) -> SolverSettings:
-    """The solver settings a sweep cube was computed with (its ``solver_json`` attribute)."""
-    settings = json.loads(cube.attrs["solver_json"])
-    settings["crossings"] = tuple(settings["crossings"])
-    return SolverSettings(**settings).validate()
-
-
 def triangle_wheel_reading_rows(cube: xr.Dataset, threads: int = 1) -> list[dict]:
     """Hypotheses 1-3 and 6 on section 2.4.3 from the study's cube: far-end depths, a closing bar, the vertex
     leading, the width :data:`WHEEL_WIDTH_READING_FRACTION` H.
 
     The variants are swept on the cube's own grid, fixed values, medium and solver settings (seconds).
     """
-    solver = cube_solver(cube)
-    medium, gravity = MEDIA[cube.attrs["medium"]], float(cube.attrs["gravity_m_s2"])
-    fixed = json.loads(cube.attrs["fixed_parameters_json"])
+    spec = cube_spec(cube)
+    solver, medium, gravity, fixed = spec.solver, MEDIA[spec.medium], spec.gravity, spec.fixed
     height = float(cube["height"])
     x = "vertex_depth_fraction"
     v_depth = height * float(extremum_coordinate(cube["thesis_v_avg"], x, "min").mean("omega"))

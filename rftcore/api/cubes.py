@@ -176,6 +176,25 @@ def merge_chunks(spec: SweepSpec, parts) -> xr.Dataset:
     return cube
 
 
+def cube_solver(cube: xr.Dataset) -> SolverSettings:
+    """The solver settings a sweep cube was run with: its ``solver_json`` attribute (:func:`merge_chunks`)."""
+    stored = json.loads(cube.attrs["solver_json"])
+    return SolverSettings(**{k: (tuple(v) if k == "crossings" else v) for k, v in stored.items()}).validate()
+
+
+def cube_spec(cube: xr.Dataset) -> SweepSpec:
+    """The sweep that made a cube, from its coordinates and attributes (fixed values, solver, medium, gravity)."""
+    return SweepSpec(
+        study=cube.attrs["study"],
+        design=cube.attrs["design"],
+        dims={d: cube[d].values for d in cube["v_avg"].dims},
+        fixed=json.loads(cube.attrs["fixed_parameters_json"]),
+        solver=cube_solver(cube),
+        medium=cube.attrs["medium"],
+        gravity=float(cube.attrs["gravity_m_s2"]),
+    )
+
+
 def transient_bias(cube: xr.Dataset, threshold: float) -> xr.DataArray:
     """1 where the thesis-window average of v or P differs from the settled one by more than ``threshold``.
 

@@ -23,8 +23,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from rftcore.analysis.convergence import cube_solver, optimum_moves, run_sweeps, summary_rows, table_2_1_cube
+from rftcore.analysis.convergence import optimum_moves, run_sweeps, summary_rows, table_2_1_cube
 from rftcore.analysis.optima import max_angle_rows
+from rftcore.api.cubes import cube_solver
 from rftcore.config import grid
 from rftcore.model.units import DEG
 from rftcore.output.figures.convergence import convergence_figure

@@ -5,7 +5,7 @@ best bend angle in at most ``angle_budget`` simulations against the best of the 
 ``plane_omega`` the best (angle, length) in at most ``plane_budget`` simulations against the best of the length
 study's grid; at ``pareto_omega`` the Pareto fronts of v against P and against cost of transport (NSGA-II),
 each point checked against every grid point of the four-spoke cube at that omega.  Every search runs at its
-cube's own conditions and solver settings (:func:`rftcore.analysis.design_optimisation.cube_spec`).
+cube's own conditions and solver settings (:func:`rftcore.api.cubes.cube_spec`).
 
 Config section (``config["optimise"]``; keys and defaults in ``workflow/schemas/config.schema.yaml``)::
 
@@ -27,13 +27,13 @@ import xarray as xr
 
 from rftcore.analysis.design_optimisation import (
     OBJECTIVES,
-    cube_spec,
     dominated_by,
     non_dominated,
     optimise,
     pareto_front,
 )
 from rftcore.analysis.design_optimisation import spec_problem as problem_of
+from rftcore.api.cubes import cube_spec
 from rftcore.model.status import Status
 from rftcore.model.units import DEG
 from rftcore.output.figures.design import pareto_figure, search_figure
