@@ -12,7 +12,6 @@ log rtol) over the runs at most half as fine as the reference (error ~ n^-p).
 from __future__ import annotations
 
 import math
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 
 import numpy as np
@@ -20,7 +19,7 @@ import xarray as xr
 
 from rftcore.api.cubes import cube_spec, merge_chunks, run_chunk
 from rftcore.api.settings import Conditions, SolverSettings
-from rftcore.api.simulation import sweep
+from rftcore.api.simulation import parallel_map, sweep
 from rftcore.model.media import MEDIA
 from rftcore.model.outlines import design_geometry
 from rftcore.model.status import Status
@@ -86,9 +85,7 @@ def run_sweeps(section: dict, solver: SolverSettings, medium: str, gravity: floa
                 cells.append((kind, w, k, key))
     # the longest runs first, so that the pool's threads end together
     order = sorted(runs, key=lambda key: -runs[key][0].n_segments / key[2] ** 0.2)
-    with ThreadPoolExecutor(max_workers=max(1, threads)) as pool:
-        futures = {key: pool.submit(sweep, *runs[key]) for key in order}
-        results = {key: f.result() for key, f in futures.items()}
+    results = dict(zip(order, parallel_map(lambda key: sweep(*runs[key]), order, threads)))
     names = [entry["name"] for entry in wheels]
     shapes = {"segments": (len(wheels), len(segments)), "rtol": (len(wheels), len(rtols))}
     data = {

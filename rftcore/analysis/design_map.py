@@ -14,7 +14,6 @@ the best angles and regrets depend on omega and g through omega / sqrt(g) (tests
 from __future__ import annotations
 
 import math
-from concurrent.futures import ThreadPoolExecutor
 from itertools import product
 
 import numpy as np
@@ -22,6 +21,7 @@ import xarray as xr
 
 from rftcore.analysis.design_optimisation import DesignProblem, Evaluator, optimise
 from rftcore.api.settings import Conditions, SolverSettings
+from rftcore.api.simulation import parallel_map
 from rftcore.model.media import GENERIC_SAND, Medium
 from rftcore.model.units import DEG, EARTH_GRAVITY, MARS_GRAVITY, MOON_GRAVITY
 
@@ -91,11 +91,7 @@ def design_map(
         (*c, tuple(bounds), fixed, fixed_angle, solver, medium, budget)
         for c in product(*(v.tolist() for v in axes.values()))
     ]
-    if threads > 1:
-        with ThreadPoolExecutor(max_workers=threads) as pool:
-            results = list(pool.map(_one_condition, jobs))
-    else:
-        results = [_one_condition(j) for j in jobs]
+    results = parallel_map(_one_condition, jobs, threads)
     shape = tuple(v.size for v in axes.values())
     out = {k: np.full(len(results), np.nan) for k in VARIABLES}
     fixed_status = []
