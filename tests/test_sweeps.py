@@ -13,7 +13,7 @@ from rftcore.api.cubes import merge_chunks, point_inputs, run_chunk, transient_b
 from rftcore.config import validate_config
 from rftcore.model.status import Status
 from rftcore.output.netcdf import write_netcdf
-from rftcore.studies.sweep_cubes import sweep_spec, write_chunk, write_cube
+from rftcore.studies.sweep_cubes import points_json, sweep_spec, write_chunk, write_cube
 
 DEG = math.pi / 180
 
@@ -53,6 +53,30 @@ def test_chunk_equals_direct_simulation(tiny):
         assert int(row["status"]) == direct.status
         assert float(row["v_avg"]) == direct.v_avg and float(row["power_avg"]) == direct.power_avg
         assert float(row["thesis_v_avg"]) == direct.thesis_v_avg
+
+
+def test_points_json_holds_what_the_points_depend_on_and_nothing_read_later(tiny):
+    def variant(study, section=None, solver=None):
+        changed = {**tiny, study: {**tiny[study], **(section or {})}, "solver": {**tiny["solver"], **(solver or {})}}
+        return points_json(study, validate_config(changed, SCHEMA))
+
+    base = points_json("four_spoke", tiny)
+    record = json.loads(base)
+    assert record["dims"]["length"] == [0.2, 0.3] and record["fixed"]["mass"] == 30.0
+    assert record["solver"]["averaging"] == "exact" and record["gravity"] == tiny["gravity"]
+    # read only after the sweep (optima, validity window): the chunks need not rerun
+    assert variant("four_spoke", {"tangency_threshold": 0.2}) == base
+    assert variant("four_spoke", {"validity_deg": [100, 260]}) == base
+    # what the points' numbers depend on
+    for changed in (
+        variant("four_spoke", {"mass": 31.0}),
+        variant("four_spoke", {"omega": [4.0, 6.5]}),
+        variant("four_spoke", {"segments_per_bar": 9}),
+        variant("four_spoke", solver={"rtol": 1e-5}),
+        variant("four_spoke", solver={"transient_flag": 0.02}),
+    ):
+        assert changed != base
+    assert variant("superball", {"contact_smoothing": 2e-4}) != points_json("superball", tiny)
 
 
 def test_superball_points_use_the_section_values(tiny):

@@ -208,6 +208,15 @@ def test_a_config_change_reruns_only_its_study(tiny_run, tmp_path):
     assert jobs == expected | {"all": 1}, out.stdout
 
 
+def test_a_key_read_after_the_sweep_reruns_the_study_not_its_chunks(tiny_run, tmp_path):
+    changed = {**TINY, "four_spoke": {**TINY["four_spoke"], "tangency_threshold": 0.2}}
+    shutil.copytree(tiny_run, tmp_path / "run", symlinks=True)
+    path = workdir(tmp_path / "run", changed)
+    out = snakemake(path, "-n", "-c1")
+    jobs = planned_jobs(out.stdout + out.stderr)
+    assert "sweep_chunk" not in jobs and jobs["sweep_cube"] == 1 and jobs["four_spoke"] == 1, out.stdout
+
+
 def test_full_default_dag_dry_run(tmp_path):
     path = workdir(tmp_path, {})
     out = snakemake(path, "-n", "-c2")

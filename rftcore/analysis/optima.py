@@ -6,7 +6,6 @@ return plain numbers or DataArrays; degrees appear only in table rows.
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
@@ -186,8 +185,3 @@ def table_rows(cube: xr.Dataset, group: str, validity_deg, thesis_table: dict, t
             }
         )
     return out
-
-
-def fixed_parameter(cube: xr.Dataset, key: str):
-    """A fixed design parameter recorded in the cube's ``fixed_parameters_json`` attribute."""
-    return json.loads(cube.attrs["fixed_parameters_json"])[key]

@@ -169,11 +169,14 @@ def merge_chunks(spec: SweepSpec, parts) -> xr.Dataset:
         medium_json=medium_json(medium(spec.medium)),
         gravity_m_s2=spec.gravity,
         fixed_parameters_json=json.dumps({k: v for k, v in spec.fixed.items()}, sort_keys=True),
-        solver_json=json.dumps(
-            {k: (list(v) if isinstance(v, tuple) else v) for k, v in spec.solver.__dict__.items()}, sort_keys=True
-        ),
+        solver_json=json.dumps(solver_record(spec.solver), sort_keys=True),
     )
     return cube
+
+
+def solver_record(solver: SolverSettings) -> dict:
+    """The solver settings as JSON-ready values (what ``solver_json`` stores; :func:`cube_solver` reads it)."""
+    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in solver.__dict__.items()}
 
 
 def cube_solver(cube: xr.Dataset) -> SolverSettings:

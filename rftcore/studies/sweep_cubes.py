@@ -7,6 +7,7 @@ study (``rftcore.config.STUDY_DESIGNS``); the study modules read the cubes it wr
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 import time
@@ -15,7 +16,7 @@ import numba
 import xarray as xr
 
 from rftcore import __version__
-from rftcore.api.cubes import DESIGN_DIMENSIONS, DIMENSIONS, SweepSpec, merge_chunks, run_chunk
+from rftcore.api.cubes import DESIGN_DIMENSIONS, DIMENSIONS, SweepSpec, merge_chunks, run_chunk, solver_record
 from rftcore.api.settings import Conditions, SolverSettings, solver_from_config
 from rftcore.api.simulation import sweep
 from rftcore.config import STUDY_DESIGNS, grid
@@ -63,6 +64,22 @@ def sweep_spec(study: str, config: dict) -> SweepSpec:
         transient_flag=float(config["solver"]["transient_flag"]),
         section=section,
     )
+
+
+def points_json(study: str, config: dict) -> str:
+    """What the numbers of a study's points depend on, as canonical JSON: the design, the grids and fixed values
+    (SI), the solver settings, medium and gravity.  Keys a study reads only afterwards (``validity_deg``,
+    ``tangency_threshold``) are not in it, so the sweep rules rerun a study's chunks only when this changes."""
+    spec = sweep_spec(study, config)
+    record = {
+        "design": spec.design,
+        "dims": {name: values.tolist() for name, values in spec.dims.items()},
+        "fixed": spec.fixed,
+        "solver": solver_record(spec.solver),
+        "medium": spec.medium,
+        "gravity": spec.gravity,
+    }
+    return json.dumps(record, sort_keys=True)
 
 
 def write_chunk(spec: SweepSpec, start: int, stop: int, path, threads: int = 1, log=None):

@@ -8,8 +8,9 @@ import numpy as np
 import xarray as xr
 
 from rftcore import thesis
-from rftcore.analysis.optima import MODE_VARIABLES, fixed_parameter, per_omega_rows, status_columns
+from rftcore.analysis.optima import MODE_VARIABLES, per_omega_rows, status_columns
 from rftcore.analysis.readings import triangle_wheel_reading_rows
+from rftcore.api.cubes import cube_spec
 from rftcore.output.figures.contours import contour_study_figures
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import write_log, write_table
@@ -61,7 +62,7 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
     outdir = path["summary.md"].parent
     cube = xr.load_dataset(inputs[0])
     title = (
-        f"triangle wheel, H = {float(cube['height']):g} m, width {fixed_parameter(cube, 'width')} m, "
+        f"triangle wheel, H = {float(cube['height']):g} m, width {cube_spec(cube).fixed['width']} m, "
         f"m = {float(cube['mass']):g} kg (thesis average)"
     )
     contour_study_figures(cube, outdir, X, FIGURES, title)

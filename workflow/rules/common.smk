@@ -35,6 +35,12 @@ def study_params(study):
     return json.dumps(keys, sort_keys=True)
 
 
+def chunk_params(study):
+    """What a study's sweep points depend on (grids, fixed values, solver, medium, gravity), as canonical JSON:
+    an edit to a key read only after the sweep (a tangency threshold) reruns the cube and the study, not the chunks."""
+    return json.dumps({"points": studies.sweep_cubes.points_json(study, config), "medium": MEDIUM}, sort_keys=True)
+
+
 def section_params(section):
     """A section as canonical JSON, with the digests of the files it names (outline wheels)."""
     files = file_digests(config[section])

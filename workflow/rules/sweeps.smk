@@ -27,7 +27,7 @@ rule sweep_chunk:
         study="|".join(SWEEP_STUDIES),
         chunk=r"\d{4}",
     params:
-        study=lambda w: study_params(w.study),
+        points=lambda w: chunk_params(w.study),
         chunk_size=config["chunk_size"],
         version=ENGINE_VERSION,
         git=GIT_REVISION,
