@@ -342,6 +342,25 @@ def test_bad_outline_files_are_refused_naming_file_and_segment(tmp_path):
         load_outline(tmp_path / "missing.csv")
 
 
+def test_a_closed_outline_missing_its_closing_point_is_refused(tmp_path):
+    angle = 2 * math.pi * np.arange(120) / 120
+    radius = 0.1 + 0.015 * np.cos(6 * angle)  # a six-lobed rim
+    points = np.column_stack([radius * np.cos(angle), radius * np.sin(angle)])
+    rows = "".join(f"{x:.17g},{z:.17g}\n" for x, z in points)
+    text = _csv_error(tmp_path, "x,z\n" + rows, r"open polyline ends 0\.00\d+ m from its start \(line 121 to line 2\)")
+    assert "repeat its first point at its end" in text
+    closed = tmp_path / "closed.csv"
+    closed.write_text("x,z\n" + rows + rows.splitlines()[0] + "\n")
+    assert load_outline(closed).solid
+    # an open tread whose ends lie far apart stays a tread however finely it is sampled; so does a hook whose
+    # ends are more than two point spacings apart
+    arm = np.linspace(0.0, 1.0, 40)[:, None]
+    v_spoke = np.vstack([arm * [0.1, 0.0], [0.1, 0.0] + arm[1:] * [-0.09, 0.02]])
+    assert not from_points(v_spoke).solid
+    hook = points[:-3]
+    assert not from_points(hook).solid
+
+
 def test_bad_meshes_and_drawings_are_refused(tmp_path):
     import trimesh
 

@@ -141,6 +141,9 @@ MILLIMETRE_RADIUS = 10.0
 #: Default segment length of a read outline: outer radius / 90, the thesis' 45 segments per bar of a straight
 #: four-spoke (outer radius 2 L; A.1).
 SEGMENTS_PER_OUTER_RADIUS = 90
+#: An open polyline of 4 or more points whose ends lie within this many of its median point spacings is refused as a
+#: closed outline missing its closing point (:func:`_check_not_nearly_closed`); a tread or spoke's ends lie far apart.
+NEARLY_CLOSED_SPACINGS = 2.0
 #: Relative tolerances: collinear edges (|cross| / (|d1| |d2|)), vertices on one circle, matched symmetric copies.
 COLLINEAR_SINE = 1e-12
 ROUND_TOLERANCE = 1e-6
@@ -194,6 +197,24 @@ def _check_points(line) -> None:
         raise OutlineError(
             f"{line.label} {_segment_text(line, i, pts.shape[0])} has zero length: point "
             f"({pts[i][0]:.6g}, {pts[i][1]:.6g}) repeated"
+        )
+
+
+def _check_not_nearly_closed(line) -> None:
+    """An open polyline whose ends lie within two of its median point spacings is a closed outline whose closing
+    point was left out (the file format closes a polyline only by repeating its first point), not a tread: refused,
+    since read as open it is a wire loop loaded on both faces (a 6-lobed wheel: 1.5 times the power of the solid)."""
+    pts = line.points
+    if line.closed or pts.shape[0] < 4:
+        return
+    spacing = float(np.median(np.hypot(*np.diff(pts, axis=0).T)))
+    gap = float(np.hypot(*(pts[-1] - pts[0])))
+    if gap <= NEARLY_CLOSED_SPACINGS * spacing:
+        raise OutlineError(
+            f"{line.label} open polyline ends {gap:.3g} m from its start ({line.where(pts.shape[0] - 1)} to "
+            f"{line.where(0)}), within {NEARLY_CLOSED_SPACINGS:g} point spacings (median {spacing:.3g} m): it looks "
+            "like a closed outline without its closing point; repeat its first point at its end to make it a solid "
+            "wheel (an open polyline is a tread or spoke, loaded on both faces)"
         )
 
 
@@ -295,6 +316,7 @@ def from_polylines(
     lines = [type(p)(np.asarray(p.points, dtype=np.float64) * scale, p.closed, p.label, p.rows) for p in polylines]
     for line in lines:
         _check_points(line)
+        _check_not_nearly_closed(line)
     closed = [line for line in lines if line.closed]
     if closed and len(lines) > 1:
         raise OutlineError(
