@@ -33,6 +33,7 @@ from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import simulate
 from rftcore.model import geometry as geo
 from rftcore.model import outlines
+from rftcore.model.expressions import parameter_names
 from rftcore.model.media import MEDIA, load_medium
 from rftcore.model.media3d import Medium3D
 from rftcore.model.mesh import extruded
@@ -572,7 +573,8 @@ def _user_geometry(parser, args):
     if args.design == "polar":
         _require(parser, args, "r")
         n = 200 if args.segments is None else args.segments
-        return outlines.polar(args.r, n, args.segment_length, what="--r")
+        # optimise: the formula's parameters at the centre of their --bounds (checks before any search)
+        return outlines.polar(args.r, n, args.segment_length, what="--r", values=getattr(args, "r_values", None))
     _require(parser, args, "radius", "grousers", "grouser_height", "grouser_thickness")
     if args.segments is not None:
         parser.error("--segments: applies to the built-in designs and polar; give --segment-length for 'grousered'")
@@ -1054,7 +1056,8 @@ def _add_optimise_parser(sub):
         required=True,
         metavar="NAME=LOW:HIGH",
         help="a variable and its bounds (SI; a name ending in _deg in degrees); repeat for several: "
-        + "; ".join(f"{d}: {', '.join(v)}" for d, v in dopt.DESIGN_VARIABLES.items()),
+        + "; ".join(f"{d}: {', '.join(v)}" for d, v in dopt.DESIGN_VARIABLES.items())
+        + "; polar: the parameters of --r (a, b in 'a*(1 + b*cos(8*phi))'), each bounded",
     )
     o.add_argument(
         "--budget",
@@ -1100,8 +1103,10 @@ _VARIABLE_FLAGS = {
 
 def _optimise_problem(sub, args):
     """The DesignProblem of the flags (exit 2 naming the flag)."""
-    if args.design not in dopt.DESIGN_VARIABLES:
-        sub.error(f"design = {args.design!r}: optimise supports {', '.join(dopt.DESIGN_VARIABLES)}")
+    if args.design not in dopt.DESIGNS:
+        sub.error(f"design = {args.design!r}: optimise supports {', '.join(dopt.DESIGNS)}")
+    if args.design == "polar":
+        return _polar_problem(sub, args)
     variables = dopt.DESIGN_VARIABLES[args.design]
     bounds = {}
     for name, low, high in args.bounds:
@@ -1135,6 +1140,36 @@ def _optimise_problem(sub, args):
     fixed = {k: p[k] for k in dopt.DESIGN_DEFAULTS[args.design] if k in p and k not in bounds}
     if args.design == "triangle" and "vertex_depth_fraction" not in bounds:
         fixed["vertex_depth_fraction"] = p["vertex_depth"] / p["height"]
+    return _design_problem(sub, args, bounds, conditions, fixed, solver)
+
+
+def _polar_problem(sub, args):
+    """A polar wheel's problem: its variables are the parameters of --r, each with --bounds."""
+    _require(sub, args, "r")
+    try:
+        names = parameter_names(args.r, what="--r")
+    except ValueError as exc:
+        sub.error(str(exc))
+    bounds = {}
+    for name, low, high in args.bounds:
+        if name not in names:
+            known = ", ".join(names) if names else "none: write a letter for each number to optimise"
+            sub.error(f"--bounds {name}: not a parameter of --r {args.r!r} (its parameters: {known})")
+        bounds[name] = (low, high)
+    unset = [n for n in names if n not in bounds]
+    if unset:
+        sub.error(f"--r {args.r!r}: parameters {unset} need --bounds (or write their values into the formula)")
+    probe = copy.copy(args)
+    probe.r_values = {n: 0.5 * (low + high) for n, (low, high) in bounds.items()}
+    geometry, conditions, solver = _inputs(sub, probe)
+    fixed = {"r": args.r, "segment_length": args.segment_length}
+    if args.segment_length is None:
+        fixed["n_segments"] = geometry.parameters["n_segments"]
+    return _design_problem(sub, args, bounds, conditions, fixed, solver)
+
+
+def _design_problem(sub, args, bounds, conditions, fixed, solver):
+    """The DesignProblem with the search flags checked (exit 2 naming the flag)."""
     for flag, value, ok in (
         ("--budget", args.budget, args.budget is None or args.budget >= 2),
         ("--threads", args.threads, args.threads >= 1),
@@ -1209,7 +1244,7 @@ def _optimise(sub, args) -> int:
         print(f"no feasible design in {found.n_evaluations} simulations")
         return 1
     for name, value in found.x.items():
-        deg = f" ({value / DEG:.4f} deg)" if dopt.DESIGN_VARIABLES[problem.design][name][0] == "rad" else ""
+        deg = f" ({value / DEG:.4f} deg)" if problem.variables[name][0] == "rad" else ""
         print(f"{name:<22}{value:.6g}{deg}")
     print(f"{args.objective:<22}{found.value:.6g} {dopt.OBJECTIVES[args.objective][2]}")
     print(f"simulations           {found.n_evaluations}")

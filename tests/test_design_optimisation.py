@@ -152,6 +152,79 @@ def test_bad_problems_name_the_field(change, message):
     assert message in str(err.value)
 
 
+# A polar wheel (the outline issue's r(phi)): the optimiser's variables are its formula's parameters.
+LOBED = "0.1*(1 + b*cos(8*phi))"
+MARS_ROVER = dict(omega=3.0, mass=5.0, width=0.05, gravity=3.71)
+SMOOTHED = SolverSettings(averaging="exact", contact_smoothing=1e-4)  # the CLI's default for solid wheels
+
+
+def polar_problem(bounds=None, **fixed):
+    fixed = {"r": LOBED, "n_segments": 64, **fixed}
+    return DesignProblem("polar", bounds or {"b": (0.02, 0.2)}, Conditions(**MARS_ROVER), fixed, SMOOTHED)
+
+
+def test_polar_lobe_depth_beats_the_grid_in_20_simulations():
+    # cost of transport against the lobe depth b has an interior minimum (b about 0.07 here)
+    problem = polar_problem()
+    amplitudes = np.linspace(0.02, 0.2, 13)
+    rows = Evaluator(problem, ("cost_of_transport",))(amplitudes[:, None])
+    cot = np.array([r["cost_of_transport"] if r["feasible"] else np.inf for r in rows])
+    best = int(np.argmin(cot))
+    assert 0 < best < len(amplitudes) - 1  # not at a bound: the search has something to find
+    found = optimise(problem, "cost_of_transport", 20)
+    assert found.n_evaluations <= 20 and found.value <= cot[best]
+    # the variables are the formula's own: the found wheel is the formula with b written in
+    from rftcore.model.outlines import polar
+
+    literal = polar(LOBED.replace("b", repr(found.x["b"])), 64)
+    np.testing.assert_array_equal(problem.geometry([found.x["b"]]).x, literal.x)
+    assert found.history["b"].attrs["long_name"].startswith("parameter b of the polar outline")
+
+
+def test_polar_designs_without_a_wheel_are_infeasible_never_a_crash():
+    problem = polar_problem({"b": (0.5, 1.5)})  # b > 1: r < 0 between the lobes
+    rows = Evaluator(problem)([[0.6], [1.2]])
+    assert rows[0]["feasible"] and rows[1]["status"] == "no_geometry" and not rows[1]["feasible"]
+    assert "the radius must be a finite number > 0" in rows[1]["reason"]
+    found = optimise(problem, "v", 12)
+    assert found.x is not None and found.x["b"] <= 1.0
+
+
+@pytest.mark.parametrize(
+    "bounds, fixed, message",
+    [
+        ({"c": (0.0, 1.0)}, {}, "'c' is not a variable of polar"),
+        ({"b": (0.0, 0.2)}, {"r": "a*(1 + b*cos(8*phi))"}, "the parameters ['a'] of r = 'a*(1 + b*cos(8*phi))' need"),
+        ({"b": (0.0, 0.2)}, {"r": None}, "a polar design needs its formula"),
+    ],
+)
+def test_bad_polar_problems_name_the_field(bounds, fixed, message):
+    with pytest.raises(ValueError) as err:
+        polar_problem(bounds, **fixed).validate()
+    assert message in str(err.value)
+    # a parameter may be fixed instead of bounded
+    polar_problem({"b": (0.0, 0.2)}, r="a*(1 + b*cos(8*phi))", a=0.1).validate()
+
+
+def test_cli_optimise_polar_matches_the_api(capsys):
+    import json
+
+    flags = ("--omega", "3", "--mass", "5", "--tread-width", "0.05", "--gravity", "3.71", "--segments", "64")
+    code, out, _ = run_cli(
+        capsys, "optimise", "polar", "--r", LOBED, "--bounds", "b=0.02:0.2", "--objective", "cost_of_transport", *flags,
+        "--json",
+    )  # fmt: skip
+    found = optimise(polar_problem(), "cost_of_transport", 20)
+    doc = json.loads(out)
+    assert code == 0 and doc["x"] == found.x and doc["value"] == found.value
+    for extra, message in (
+        (("--bounds", "c=0:1"), "--bounds c: not a parameter of --r '0.1*(1 + b*cos(8*phi))' (its parameters: b)"),
+        (("--bounds", "b=0:0.2", "--r", "a*(1 + b*cos(8*phi))"), "parameters ['a'] need --bounds"),
+    ):
+        code, _, err = run_cli(capsys, "optimise", "polar", "--r", LOBED, *extra, *flags)
+        assert code == 2 and message in err, err
+
+
 def run_cli(capsys, *argv):
     from rftcore.cli import main
 

@@ -12,7 +12,7 @@ import pytest
 from rftcore.api import interaction
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import simulate
-from rftcore.model.expressions import ExpressionError, parse
+from rftcore.model.expressions import ExpressionError, parameter_names, parse
 from rftcore.model.geometry import cylinder, four_spoke
 from rftcore.model.outlines import OutlineError, from_points, grousered, load_outline, polar, subdivide
 
@@ -252,6 +252,23 @@ def test_polar_formula_and_segment_length():
     assert g.symmetry == 8 and g.parameters["formula"] == "0.1*(1 + 0.05*cos(8*phi))"
     by_length = polar("0.1", segment_length=2 * math.pi * 0.1 / 100)
     assert by_length.n_segments in (100, 101)  # the perimeter from 4096 chords, within a segment
+
+
+def test_polar_parameters_are_the_formula_with_their_values_written_in():
+    assert parameter_names("a*(1 + b*cos(8*phi)) + max(a, 0.1)*pi - e") == ("a", "b")
+    assert parameter_names("0.1*(1 + 0.05*cos(8*phi))") == ()
+    assert parameter_names("r0 + h*sin(n*phi)", ("phi", "n")) == ("r0", "h")
+    g = polar("a*(1 + b*cos(8*phi))", 200, values={"a": 0.1, "b": 0.05})
+    literal = polar("0.1*(1 + 0.05*cos(8*phi))", 200)
+    np.testing.assert_array_equal(g.x, literal.x)
+    np.testing.assert_array_equal(g.beta, literal.beta)
+    assert g.symmetry == 8 and g.parameters["a"] == 0.1 and g.parameters["b"] == 0.05
+    with pytest.raises(OutlineError, match=r"a = 0\.1, b = 1\.5: r\(0\.\d+ rad\) = -0\.\d+ m"):
+        polar("a*(1 + b*cos(8*phi))", 200, values={"a": 0.1, "b": 1.5})
+    with pytest.raises(ExpressionError, match="unknown name 'b'"):
+        polar("a*(1 + b*cos(8*phi))", 200, values={"a": 0.1})
+    with pytest.raises(OutlineError, match=r"parameter names \['n_segments'\] are reserved"):
+        polar("n_segments*0.01", values={"n_segments": 10})
 
 
 @pytest.mark.parametrize(

@@ -27,7 +27,9 @@ from rftcore.api.cubes import SweepSpec, design_geometry
 from rftcore.api.interaction import EquilibriumStatus, slip_curve
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import sweep
+from rftcore.model.expressions import parameter_names
 from rftcore.model.media import MEDIA
+from rftcore.model.outlines import polar
 from rftcore.model.status import Status
 
 #: Each design's continuous variables: name -> (units, long_name); every other parameter of the design is fixed.
@@ -40,11 +42,16 @@ DESIGN_VARIABLES = {
     },
 }
 #: Defaults of the fixed design parameters (the thesis' studies: config four_spoke, superball, triangle_wheel).
+#: A ``polar`` wheel (the outline issue's r(phi)) has no fixed list of variables: they are the free parameters of
+#: its formula ``r`` (``a``, ``b`` in ``a*(1 + b*cos(8*phi))``; :func:`rftcore.model.expressions.parameter_names`).
 DESIGN_DEFAULTS = {
     "four-spoke": {"bend_angle": math.radians(160.0), "length": 0.25, "segments_per_bar": 45},
     "superball": {"chi": 1.0, "radius": 0.25, "n_segments": 200},
     "triangle": {"vertex_depth_fraction": 0.5, "height": 1.0, "width": 0.1771, "segments_per_bar": 45},
+    "polar": {"r": None, "n_segments": 200, "segment_length": None},
 }
+#: The designs :class:`DesignProblem` takes.
+DESIGNS = tuple(DESIGN_DEFAULTS)
 #: objective -> (field evaluated, +1 to maximise / -1 to minimise, units, long_name)
 OBJECTIVES = {
     "v": ("v_avg", +1, "m s-1", "mean forward axle speed"),
@@ -80,9 +87,11 @@ class DesignProblem:
     threads: int = 1
 
     def validate(self):
-        if self.design not in DESIGN_VARIABLES:
-            raise ValueError(f"design = {self.design!r}: must be one of {', '.join(DESIGN_VARIABLES)}")
-        allowed = DESIGN_VARIABLES[self.design]
+        if self.design not in DESIGNS:
+            raise ValueError(f"design = {self.design!r}: must be one of {', '.join(DESIGNS)}")
+        if self.design == "polar" and not isinstance(self.fixed.get("r"), str):
+            raise ValueError(f"fixed['r'] = {self.fixed.get('r')!r}: a polar design needs its formula r(phi)")
+        allowed = self.variables
         if not self.bounds:
             raise ValueError(f"bounds = {self.bounds!r}: give at least one of {', '.join(allowed)}")
         for name, pair in self.bounds.items():
@@ -91,9 +100,12 @@ class DesignProblem:
             low, high = (float(b) for b in pair)
             if not (math.isfinite(low) and math.isfinite(high) and low < high):
                 raise ValueError(f"bounds[{name!r}] = {tuple(pair)!r}: must be two finite numbers, low < high")
-        unknown = set(self.fixed) - set(DESIGN_DEFAULTS[self.design])
+        unknown = set(self.fixed) - set(DESIGN_DEFAULTS[self.design]) - set(allowed)
         if unknown:
             raise ValueError(f"fixed: {sorted(unknown)} are not parameters of {self.design}")
+        unset = [n for n in allowed if self.design == "polar" and n not in self.bounds and n not in self.fixed]
+        if unset:
+            raise ValueError(f"bounds: the parameters {unset} of r = {self.fixed['r']!r} need bounds (or fixed values)")
         self.conditions.validate()
         self.solver.validate()
         if self.max_sinkage is not None and not (math.isfinite(self.max_sinkage) and self.max_sinkage > 0):
@@ -105,6 +117,21 @@ class DesignProblem:
         if not (math.isfinite(self.drawbar_slip) and -1.0 < self.drawbar_slip < 1.0):
             raise ValueError(f"drawbar_slip = {self.drawbar_slip!r}: must be in (-1, 1)")
         return self
+
+    @property
+    def variables(self) -> dict:
+        """The design's continuous variables: name -> (units or None, long_name)."""
+        if self.design != "polar":
+            return DESIGN_VARIABLES[self.design]
+        formula = self.fixed["r"]
+        return {
+            n: (None, f"parameter {n} of the polar outline r(phi) = {formula} (m)") for n in parameter_names(formula)
+        }
+
+    def variable_attrs(self, name: str) -> dict:
+        """A variable's ``units`` (where known) and ``long_name``, for a Dataset."""
+        units, long_name = self.variables[name]
+        return {"long_name": long_name} if units is None else {"units": units, "long_name": long_name}
 
     @property
     def names(self) -> tuple:
@@ -123,6 +150,14 @@ class DesignProblem:
         p = {**DESIGN_DEFAULTS[self.design], **self.fixed}
         p.update({n: float(v) for n, v in zip(self.names, x)})
         return p
+
+    def geometry(self, x):
+        """The wheel at the variables ``x``; a polar formula that gives no wheel there raises ValueError."""
+        p = self.parameters(x)
+        if self.design != "polar":
+            return design_geometry(self.design, p)
+        values = {n: p[n] for n in self.variables}
+        return polar(p["r"], int(p["n_segments"]), p["segment_length"], what="r", values=values)
 
 
 def spec_problem(spec: SweepSpec, bounds: dict, **values) -> DesignProblem:
@@ -176,11 +211,16 @@ class Evaluator:
 
     def _simulate(self, keys) -> list[dict]:
         p, c = self.problem, self.problem.conditions
-        geometries = [design_geometry(p.design, p.parameters(k)) for k in keys]
-        n = len(keys)
-        rows = [{f: math.nan for f in FIELDS} for _ in range(n)]
+        rows = [{f: math.nan for f in FIELDS} for _ in keys]
+        geometries = []
+        for row, k in zip(rows, keys):
+            try:
+                geometries.append(p.geometry(k))
+            except ValueError as exc:  # a polar formula with r <= 0 somewhere: no wheel, an infeasible design
+                row.update(status="no_geometry", feasible=False, reason=str(exc))
+        built = [row for row in rows if "status" not in row]
         if "drawbar_pull" in self.objectives:
-            for row, g in zip(rows, geometries):
+            for row, g in zip(built, geometries):
                 q = slip_curve(
                     g,
                     [p.drawbar_slip],
@@ -197,12 +237,12 @@ class Evaluator:
                 row.update(drawbar_pull=float(q["drawbar_pull"][0]), sinkage_avg=float(q["sinkage"][0]))
                 row["slip"] = p.drawbar_slip
                 row["status"] = "ok" if q["status"][0] == EquilibriumStatus.OK else "no_equilibrium"
-        else:
+        elif geometries:
             r = sweep(geometries, c, p.solver, threads=p.threads)
-            for i, row in enumerate(rows):
+            for i, row in enumerate(built):
                 row.update({f: float(r[f][i]) for f in FIELDS if f in r})
                 row["status"] = Status(int(r["status"][i])).name.lower()
-        for row in rows:
+        for row in built:
             row["feasible"] = bool(row["status"] == "ok" and self._within_constraints(row))
         return rows
 
@@ -227,8 +267,7 @@ class Evaluator:
         rows = self.history
         data = {}
         for n in self.problem.names:
-            units, long_name = DESIGN_VARIABLES[self.problem.design][n]
-            data[n] = ("evaluation", [r[n] for r in rows], {"units": units, "long_name": long_name})
+            data[n] = ("evaluation", [r[n] for r in rows], self.problem.variable_attrs(n))
         for f in FIELDS:
             units = {"v_avg": "m s-1", "power_avg": "W", "slip": "1", "cost_of_transport": "1", "sinkage_avg": "m"}
             data[f] = ("evaluation", [r[f] for r in rows], {"units": units.get(f, "N"), "long_name": f})
@@ -458,8 +497,7 @@ def pareto_front(
     front.sort(key=lambda r: r[first])
     data = {}
     for n in problem.names:
-        units, long_name = DESIGN_VARIABLES[problem.design][n]
-        data[n] = ("front", [r[n] for r in front], {"units": units, "long_name": long_name})
+        data[n] = ("front", [r[n] for r in front], problem.variable_attrs(n))
     for o in objectives:
         name, _, units, long_name = OBJECTIVES[o]
         data[name] = ("front", [r[name] for r in front], {"units": units, "long_name": long_name})

@@ -175,6 +175,18 @@ class _Parser:
         )
 
 
+def parameter_names(text: str, variables: tuple[str, ...] = ("phi",), what: str = "expression") -> tuple[str, ...]:
+    """The names of a formula that are not ``variables``, constants or functions (its free parameters, such as
+    ``a`` and ``b`` in ``a*(1 + b*cos(8*phi))``), in order of first appearance."""
+    tokens = _tokens(text, what) if isinstance(text, str) else []
+    names = []
+    for token, following in zip(tokens, tokens[1:]):
+        called = following.kind == "op" and following.text == "("
+        if token.kind == "name" and not called and token.text not in (*variables, *CONSTANTS, *FUNCTIONS):
+            names.append(token.text)
+    return tuple(dict.fromkeys(names))
+
+
 def _binary(op, left, right):
     return lambda env: op(left(env), right(env))
 

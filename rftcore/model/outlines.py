@@ -439,14 +439,31 @@ def load_outline(
     return from_polylines(lines, segment_length, scale, parameters=parameters, scale_flag=scale_flag)
 
 
-def polar(formula: str, n_segments: int = 200, segment_length: float | None = None, what: str = "r") -> WheelGeometry:
+def polar(
+    formula: str,
+    n_segments: int = 200,
+    segment_length: float | None = None,
+    what: str = "r",
+    values: dict | None = None,
+) -> WheelGeometry:
     """A solid wheel r = r(phi) (m; phi the polar angle from +x, counter-clockwise, rad; section 2.3.1's r = L f(phi)).
 
     The vertices sit at n_segments equal polar angles from (r(0), 0), as the superball's (A.3), so a constant r
     gives ``cylinder``'s polygon; with ``segment_length`` the count is the perimeter over it (at least 8).  The
     formula is parsed by :mod:`rftcore.model.expressions` (never evaluated as Python); ``what`` names it in errors.
+    ``values`` gives the formula's parameters (e.g. ``{"a": 0.1, "b": 0.05}`` for ``a*(1 + b*cos(8*phi))``): the
+    optimiser's variables of a polar wheel.
     """
-    r_of = parse_formula(formula, ("phi",), what)
+    values = {name: float(v) for name, v in (values or {}).items()}
+    clash = sorted(set(values) & {"phi", "formula", "n_segments"})
+    if clash:
+        raise OutlineError(f"{what} = {formula!r}: parameter names {clash} are reserved")
+    parse = parse_formula(formula, ("phi", *values), what)
+    label = f"{what} = {formula!r}" + "".join(f", {k} = {v:.6g}" for k, v in values.items())
+
+    def r_of(phi):
+        return parse(phi=phi, **values)
+
     if segment_length is not None:
         check_positive("segment_length", segment_length)
         fine = np.linspace(0.0, 2.0 * math.pi, 4097)
@@ -461,13 +478,13 @@ def polar(formula: str, n_segments: int = 200, segment_length: float | None = No
     if bad.any():
         i = int(np.argmax(bad))
         raise OutlineError(
-            f"{what} = {formula!r}: r({phi[i]:.6g} rad) = {float(r[i]):.6g} m: the radius must be a finite number > 0 "
+            f"{label}: r({phi[i]:.6g} rad) = {float(r[i]):.6g} m: the radius must be a finite number > 0 "
             "at every polar angle"
         )
     r_end = float(np.broadcast_to(r_of(phi=np.array([2.0 * math.pi])), (1,))[0])
     if not abs(r_end - r[0]) <= 1e-9 * abs(r[0]):
         raise OutlineError(
-            f"{what} = {formula!r}: r(2 pi) = {r_end:.9g} m differs from r(0) = {r[0]:.9g} m: the outline would "
+            f"{label}: r(2 pi) = {r_end:.9g} m differs from r(0) = {r[0]:.9g} m: the outline would "
             "not close (r must be 2 pi-periodic)"
         )
     c, s = np.cos(phi), np.sin(phi)
@@ -475,12 +492,12 @@ def polar(formula: str, n_segments: int = 200, segment_length: float | None = No
         quarter = n_segments // 4
         c[::quarter], s[::quarter] = [1.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, -1.0]
     vertices = np.column_stack([r * c, r * s])
-    line = Polyline(vertices, True, f"{what} = {formula!r}:", tuple(f"phi = {p:.6g} rad" for p in phi))
+    line = Polyline(vertices, True, f"{label}:", tuple(f"phi = {p:.6g} rad" for p in phi))
     return from_polylines(
         [line],
         math.inf,
         design="polar",
-        parameters={"formula": formula, "n_segments": int(n_segments)},
+        parameters={"formula": formula, "n_segments": int(n_segments), **values},
         scale_flag=None,
     )
 
