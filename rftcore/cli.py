@@ -954,6 +954,11 @@ def _forces3d(sub, args, geometry, kwargs) -> int:
 CURVE_COLUMNS = ("slip", "vx", "sinkage", "drawbar_pull", "torque", "power", "efficiency", "status")
 
 
+#: A slip difference between the free wheel and the quasi-static curve beyond this is pointed out (the cylinder's
+#: agree to 1e-5 of the load in drawbar pull, docs/interaction.md; a lobed rim's differed by 0.5 in slip).
+SLIP_CURVES_APART = 0.05
+
+
 def _slip_curve(sub, args) -> int:
     if args.csv is not None:  # before anything runs
         _check_output_path(sub, "--csv", args.csv, ".csv")
@@ -1020,6 +1025,16 @@ def _slip_curve(sub, args) -> int:
     for row in rows:
         cells = [f"{row[k]:>14}" if k == "status" else f"{row[k]:>14.6g}" for k in CURVE_COLUMNS]
         print(f"{row['method']:<14}" + "  ".join(cells))
+    if args.dynamic:
+        apart = np.abs(np.asarray(curves["dynamic"]["slip"]) - np.asarray(qs["slip"])[ok])
+        if np.nanmax(apart, initial=0.0) > SLIP_CURVES_APART:
+            print(
+                f"{sub.prog}: note: the free wheel's steady slip differs from the quasi-static one by up to "
+                f"{np.nanmax(apart):.3g} under the same drawbar pull: the quasi-static law holds the wheel at one "
+                "depth and averages its loads over phases, while a wheel that is not round bobs over its lobes or "
+                "treads (docs/interaction.md, 'Workflow target slip_curves')",
+                file=sys.stderr,
+            )
     return 0 if all_ok else 1
 
 

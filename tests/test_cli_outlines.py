@@ -138,6 +138,20 @@ def test_forces_and_slip_curve_on_a_polar_wheel(capsys):
     assert curves["drawbar_pull"][2] > curves["drawbar_pull"][0]  # more slip, more pull
 
 
+def test_slip_curve_points_out_a_free_wheel_far_from_the_quasi_static_curve(capsys):
+    # a six-lobed rim bobs over its lobes: under the quasi-static drawbar pull its free run settles elsewhere
+    lobed = ["slip-curve", "polar", "--r", "0.1*(1 + 0.15*cos(6*phi))", "--segments", "64", "--tread-width", "0.05"]
+    main([*lobed, "--mass", "3", "--gravity", "3.71", "--slips", "0.4:0.8:0.4", "--dynamic"])
+    captured = capsys.readouterr()
+    rows = [line.split() for line in captured.out.splitlines()[1:]]
+    apart = max(abs(float(d[1]) - float(q[1])) for q, d in zip(rows[:2], rows[2:]))
+    assert apart > cli.SLIP_CURVES_APART and f"differs from the quasi-static one by up to {apart:.3g}" in captured.err
+    # a round rim with the ramp of docs/interaction.md follows its curve: no note
+    round_rim = ["slip-curve", "cylinder", "--radius", "0.13", "--tread-width", "0.16", "--contact-smoothing", "0.01"]
+    main([*round_rim, "--mass", "13.25", "--slips", "0.2:0.4:0.2", "--dynamic"])
+    assert "note" not in capsys.readouterr().err
+
+
 def test_animate_draws_a_user_outline(tmp_path, capsys):
     from PIL import Image
 
