@@ -11,6 +11,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -215,6 +216,52 @@ def test_a_key_read_after_the_sweep_reruns_the_study_not_its_chunks(tiny_run, tm
     out = snakemake(path, "-n", "-c1")
     jobs = planned_jobs(out.stdout + out.stderr)
     assert "sweep_chunk" not in jobs and jobs["sweep_cube"] == 1 and jobs["four_spoke"] == 1, out.stdout
+
+
+def test_a_medium_file_reaches_every_target_that_reads_the_medium(tiny_run, tmp_path):
+    # The config's medium may be a .toml file, not only a catalogue name. This one is the thesis' sand written
+    # another way: every coefficient doubled, the scale factor halved (both exact in binary), so the stress fits
+    # (zeta = 1) double while every simulated force, hence every number downstream, is the generic sand's.
+    text = (ROOT / "data/media/generic.toml").read_text()
+    doubled = ", ".join(repr(2 * c) for c in tomllib.loads(text)["coefficients"])
+    lines = []
+    for line in text.splitlines():
+        key = line.split("=")[0].strip()
+        if key == "coefficients":
+            line = f"coefficients = [{doubled}]"
+        elif key == "scale_factor":
+            line = f"scale_factor = {2.576 / 2!r}"
+        elif key == "name":
+            line = 'name = "rewritten"'
+        lines.append(line)
+    path = workdir(tmp_path, {**TINY, "medium": "rewritten.toml"})
+    (path / "rewritten.toml").write_text("\n".join(lines) + "\n")
+    targets = ["stress_maps", "slip_curves", "triangle_pulled", "triangle_wheel", "design_map", "rft3d", "convergence"]
+    snakemake(path, "-c2", *targets, "optimise")
+    with (
+        xr.open_dataset(tiny_run / "results/stress_maps/stress_maps.nc") as a,
+        xr.open_dataset(path / "results/stress_maps/stress_maps.nc") as b,
+    ):
+        for name in a.data_vars:
+            np.testing.assert_array_equal(b[name].values, 2.0 * a[name].values)
+    for target, product in (
+        ("triangle_wheel", "cube.nc"),
+        ("slip_curves", "cube.nc"),
+        ("triangle_pulled", "pulled.nc"),
+        ("design_map", "cube.nc"),
+        ("rft3d", "grousered_slip.nc"),
+        ("convergence", "convergence.nc"),
+    ):
+        with (
+            xr.open_dataset(tiny_run / f"results/{target}/{product}") as a,
+            xr.open_dataset(path / f"results/{target}/{product}") as b,
+        ):
+            for name in a.data_vars:
+                np.testing.assert_array_equal(b[name].values, a[name].values, err_msg=f"{target}: {name}")
+    for target, table in (("triangle_pulled", "readings.csv"), ("optimise", "must_show.csv")):
+        assert (path / f"results/{target}/{table}").read_text() == (tiny_run / f"results/{target}/{table}").read_text()
+    with xr.open_dataset(path / "results/triangle_wheel/cube.nc") as cube:
+        assert cube.attrs["medium"] == "rewritten.toml" and '"name": "rewritten"' in cube.attrs["medium_json"]
 
 
 def test_full_default_dag_dry_run(tmp_path):

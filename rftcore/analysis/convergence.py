@@ -20,7 +20,7 @@ import xarray as xr
 from rftcore.api.cubes import cube_spec, merge_chunks, run_chunk
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import parallel_map, sweep
-from rftcore.model.media import MEDIA
+from rftcore.model import media
 from rftcore.model.outlines import design_geometry
 from rftcore.model.status import Status
 
@@ -54,7 +54,7 @@ def wheel_conditions(entry: dict, medium: str, gravity: float) -> Conditions:
         width=float(entry["tread_width"]),
         gravity=float(entry.get("gravity", gravity)),
         drawbar=float(entry.get("drawbar", 0.0)),
-        medium=MEDIA[medium],
+        medium=media.medium(medium),
     ).validate()
 
 

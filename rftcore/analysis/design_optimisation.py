@@ -27,8 +27,8 @@ from rftcore.api.cubes import SweepSpec, design_geometry
 from rftcore.api.interaction import EquilibriumStatus, slip_curve
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import sweep
+from rftcore.model import media
 from rftcore.model.expressions import parameter_names
-from rftcore.model.media import MEDIA
 from rftcore.model.outlines import polar
 from rftcore.model.status import Status
 
@@ -173,7 +173,7 @@ def spec_problem(spec: SweepSpec, bounds: dict, **values) -> DesignProblem:
         width=float(p["tread_width"]),
         gravity=spec.gravity,
         drawbar=float(p.get("drawbar", 0.0)),
-        medium=MEDIA[spec.medium],
+        medium=media.medium(spec.medium),
     )
     fixed = {k: p[k] for k in DESIGN_DEFAULTS[spec.design] if k in p and k not in bounds}
     return DesignProblem(spec.design, dict(bounds), conditions, fixed, spec.solver)

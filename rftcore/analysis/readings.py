@@ -18,6 +18,7 @@ from rftcore.analysis.variational import euler_lagrange_curve, pulled_tread_opti
 from rftcore.api.cubes import cube_spec
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import sweep
+from rftcore.model import media
 from rftcore.model.geometry import (
     WheelGeometry,
     four_spoke,
@@ -26,7 +27,7 @@ from rftcore.model.geometry import (
     superball_radius,
     triangle_wheel,
 )
-from rftcore.model.media import GENERIC_SAND, MEDIA, Medium
+from rftcore.model.media import GENERIC_SAND, Medium
 from rftcore.model.units import DEG, EARTH_GRAVITY
 from rftcore.model.validation import check_count, check_positive
 
@@ -284,13 +285,13 @@ def reading_row(hypothesis: str, quantity: str, reading: str, ours: float, thesi
     }
 
 
-def pulled_reading_rows(curves: xr.Dataset, pulled: xr.Dataset) -> list[dict]:
+def pulled_reading_rows(curves: xr.Dataset, pulled: xr.Dataset, medium: Medium) -> list[dict]:
     """Hypotheses 1-3 on sections 2.4.1-2.4.2, from the study's datasets plus a few pulled-tread optima (seconds).
 
     ``curves``/``pulled``: :func:`rftcore.analysis.variational.triangle_pulled_datasets`' "optimum_curve" and
-    "pulled" (its width, height, tread width, segment count, medium and gravity are reused).
+    "pulled" (its width, height, tread width, segment count and gravity are reused), made in ``medium``.
     """
-    medium, gravity = MEDIA[pulled.attrs["medium"]], float(pulled.attrs["gravity"])
+    gravity = float(pulled.attrs["gravity"])
     height, width = float(pulled.attrs["height"]), float(pulled.attrs["width"])
     common = dict(
         height=height,
@@ -345,7 +346,7 @@ def triangle_wheel_reading_rows(cube: xr.Dataset, threads: int = 1) -> list[dict
     The variants are swept on the cube's own grid, fixed values, medium and solver settings (seconds).
     """
     spec = cube_spec(cube)
-    solver, medium, gravity, fixed = spec.solver, MEDIA[spec.medium], spec.gravity, spec.fixed
+    solver, medium, gravity, fixed = spec.solver, media.medium(spec.medium), spec.gravity, spec.fixed
     height = float(cube["height"])
     x = "vertex_depth_fraction"
     v_depth = height * float(extremum_coordinate(cube["thesis_v_avg"], x, "min").mean("omega"))

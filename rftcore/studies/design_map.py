@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from rftcore.analysis.design_map import design_map, regret_rows
 from rftcore.api.settings import solver_from_config
-from rftcore.model.media import MEDIA
+from rftcore.model import media
 from rftcore.model.units import DEG
 from rftcore.output.figures.design import design_map_figure, regret_figure
 from rftcore.output.figures.style import figure_files
@@ -59,7 +59,7 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
         tread_width=float(section["tread_width"]),
         segments_per_bar=int(section["segments_per_bar"]),
         solver=solver_from_config(config["solver"]),
-        medium=MEDIA[config["medium"]],
+        medium=media.medium(config["medium"]),
         budget=int(section["budget"]),
         threads=threads,
     )

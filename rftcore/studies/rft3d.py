@@ -39,8 +39,8 @@ from rftcore.api.settings import SolverSettings
 from rftcore.api.simulation import simulate
 from rftcore.config import grid
 from rftcore.kernels.rft3d import alpha_angles
+from rftcore.model import media
 from rftcore.model.geometry import four_spoke
-from rftcore.model.media import MEDIA
 from rftcore.model.media3d import Medium3D
 from rftcore.model.mesh import extruded
 from rftcore.model.outlines import grousered
@@ -67,7 +67,7 @@ def medium3d(config: dict) -> Medium3D:
     """The 3D medium of the section: given density, or matched to ``config["medium"]``."""
     s = config[FOLDER]
     if s["density"] is None:
-        return Medium3D.matched(MEDIA[config["medium"]], float(s["mu_int"]), float(s["mu_surf"]))
+        return Medium3D.matched(media.medium(config["medium"]), float(s["mu_int"]), float(s["mu_surf"]))
     return Medium3D(float(s["mu_int"]), float(s["mu_surf"]), float(s["density"]))
 
 
@@ -171,7 +171,7 @@ def alpha_fits(config: dict):
     medium = medium3d(config)
     ar, _, az = alpha_angles(b.ravel(), g.ravel(), np.zeros(b.size), medium.kernel_coefficients())
     plate3 = medium.plate_response()
-    two = MEDIA[config["medium"]]
+    two = media.medium(config["medium"])
     ax2, az2 = two.alpha(-b, math.pi - g)
     plate2 = float(two.alpha(0.0, 0.5 * math.pi)[1])
     fits = {

@@ -20,8 +20,8 @@ Config section (``config["slip_curves"]``)::
         - {name: four_spoke_160, design: four-spoke, bend_angle_deg: 160, length: 0.066, tread_width: 0.16}
         - {name: superball_chi2, design: superball, chi: 2.0, radius: 0.13, n_segments: 200, tread_width: 0.16}
 
-plus ``config["medium"]`` (a key of :data:`rftcore.model.media.MEDIA`) and ``config["gravity"]``. Every key and
-default is in ``workflow/schemas/config.schema.yaml``.
+plus ``config["medium"]`` (a catalogue name or a medium file: :func:`rftcore.model.media.medium`) and
+``config["gravity"]``. Every key and default is in ``workflow/schemas/config.schema.yaml``.
 """
 
 from __future__ import annotations
@@ -33,8 +33,7 @@ import xarray as xr
 
 from rftcore.analysis.slip_curves import as_curves, design_slip_curves
 from rftcore.config import grid
-from rftcore.model import outlines
-from rftcore.model.media import MEDIA
+from rftcore.model import media, outlines
 from rftcore.output.figures.slip_curves import slip_curve_figure
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import write_log, write_table
@@ -58,7 +57,7 @@ def compute(config: dict, threads: int = 1) -> dict:
     """{"cube": Dataset (design, load, slip), "dynamic": Dataset (design, load, point) or None, "groups": per
     design the figure's curves}."""
     section = config[FOLDER]
-    medium = MEDIA[config["medium"]]
+    medium = media.medium(config["medium"])
     slips = grid(section["slip"])
     loads = np.asarray(section["loads_N"], dtype=np.float64)
     dynamic_slips = list(section["dynamic_slips"])

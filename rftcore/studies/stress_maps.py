@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from rftcore.analysis.stress_maps import stress_maps_dataset
 from rftcore.config import grid
-from rftcore.model.media import MEDIA
+from rftcore.model import media
 from rftcore.model.units import DEG
 from rftcore.output.figures.contours import stress_map_figure
 from rftcore.output.figures.style import figure_files
@@ -34,7 +34,8 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
     path = output_paths(products(config), outputs)
     outdir = path["stress_maps.nc"].parent
     beta = grid(section["beta_deg"]) * DEG
-    ds = stress_maps_dataset(MEDIA[medium], beta, {dim: grid(section[key]) * DEG for key, (dim, _, _) in MAPS.items()})
+    gammas = {dim: grid(section[key]) * DEG for key, (dim, _, _) in MAPS.items()}
+    ds = stress_maps_dataset(media.medium(medium), beta, gammas)
     for dim, stem, title in MAPS.values():
         suffix = dim[len("gamma") :]
         stress_map_figure(

@@ -28,7 +28,8 @@ from rftcore.analysis.variational import (
     summary_rows,
     triangle_pulled_datasets,
 )
-from rftcore.model.media import GENERIC_SAND, MEDIA, Medium
+from rftcore.model import media
+from rftcore.model.media import GENERIC_SAND, Medium
 from rftcore.model.units import EARTH_GRAVITY
 from rftcore.output.figures import triangle as figs
 from rftcore.output.figures.style import figure_files
@@ -85,8 +86,9 @@ def summary_markdown(rows: list[dict], curves: xr.Dataset, pulled: xr.Dataset) -
     return "\n".join(lines) + "\n"
 
 
-def _write(files: dict, datasets: dict, attrs: dict | None, log=None) -> dict:
-    """Write every product to ``files`` ({product name: path}); returns {key: path} (figures: the PNG)."""
+def _write(files: dict, datasets: dict, medium: Medium, attrs: dict | None, log=None) -> dict:
+    """Write every product to ``files`` ({product name: path}); returns {key: path} (figures: the PNG).
+    ``medium``: the one ``datasets`` were made in (the readings make a few more pulled-tread optima in it)."""
     curves, pulled = datasets["optimum_curve"], datasets["pulled"]
     paths = {"pulled": files["pulled.nc"], "optimum_curve": files["optimum_curve.nc"]}
     write_netcdf(pulled, paths["pulled"], attrs)
@@ -104,7 +106,7 @@ def _write(files: dict, datasets: dict, attrs: dict | None, log=None) -> dict:
     write_text(paths["summary_md"], text)
     # issue 21's readings of the marked numbers (docs/studies.md, "Readings"): a few pulled-tread optima
     paths["readings_csv"], paths["readings_md"] = files["readings.csv"], files["readings.md"]
-    write_table(pulled_reading_rows(curves, pulled), paths["readings_csv"], paths["readings_md"], fmt=".4g")
+    write_table(pulled_reading_rows(curves, pulled, medium), paths["readings_csv"], paths["readings_md"], fmt=".4g")
     write_log(log, text + paths["readings_md"].read_text())
     return paths
 
@@ -146,7 +148,7 @@ def write_triangle_pulled(
     )
     outdir = Path(outdir)
     files = {name: outdir / name for name in products({})}
-    return _write(files, datasets, provenance(config), log)
+    return _write(files, datasets, medium, provenance(config), log)
 
 
 def run(config: dict, inputs: list, outputs: list, threads: int = 1, log=None) -> dict:
@@ -158,12 +160,13 @@ def run(config: dict, inputs: list, outputs: list, threads: int = 1, log=None) -
     if len(outputs) != len(names):
         raise ValueError(f"outputs: {len(outputs)} paths for the {len(names)} products {names}")
     section = config[FOLDER]
+    sand = media.medium(config["medium"])
     datasets = triangle_pulled_datasets(
         height=float(section["height"]),
         width=float(section["width"]),
         tread_width=float(section["tread_width"]),
         n_depths=int(section["n_depths"]),
         segments_per_bar=int(section["segments_per_bar"]),
-        medium=MEDIA[config["medium"]],
+        medium=sand,
     )
-    return _write(dict(zip(names, map(Path, outputs))), datasets, provenance(section), log)
+    return _write(dict(zip(names, map(Path, outputs))), datasets, sand, provenance(section), log)

@@ -8,6 +8,7 @@ rule stress_maps:
         study_outputs("stress_maps"),
     params:
         section=lambda w: section_params("stress_maps"),
+        medium=MEDIUM,
         version=ENGINE_VERSION,
         git=GIT_REVISION,
     benchmark:
