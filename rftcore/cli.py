@@ -1113,6 +1113,8 @@ _VARIABLE_FLAGS = {
     "radius": "radius",
     "vertex_depth_fraction": "vertex_depth",
     "width": "triangle_width",
+    "grouser_height": "grouser_height",
+    "grouser_thickness": "grouser_thickness",
 }
 
 
@@ -1155,6 +1157,9 @@ def _optimise_problem(sub, args):
     fixed = {k: p[k] for k in dopt.DESIGN_DEFAULTS[args.design] if k in p and k not in bounds}
     if args.design == "triangle" and "vertex_depth_fraction" not in bounds:
         fixed["vertex_depth_fraction"] = p["vertex_depth"] / p["height"]
+    if args.design == "grousered":  # every design at the centre design's segment length (counts vary smoothly)
+        fixed.update({f"grouser_{k}": p[k] for k in ("height", "thickness") if f"grouser_{k}" not in bounds})
+        fixed["segment_length"] = p["segment_length"]
     return _design_problem(sub, args, bounds, conditions, fixed, solver)
 
 

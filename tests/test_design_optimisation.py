@@ -163,16 +163,22 @@ def polar_problem(bounds=None, **fixed):
     return DesignProblem("polar", bounds or {"b": (0.02, 0.2)}, Conditions(**MARS_ROVER), fixed, SMOOTHED)
 
 
+def least_cost_beats_the_grid(problem, values):
+    """The least cost of transport found in 20 simulations, checked against the grid ``values`` of the problem's one
+    variable, whose best must lie inside the bounds (the search has something to find)."""
+    rows = Evaluator(problem, ("cost_of_transport",))(np.asarray(values)[:, None])
+    cot = np.array([r["cost_of_transport"] if r["feasible"] else np.inf for r in rows])
+    best = int(np.argmin(cot))
+    assert 0 < best < len(values) - 1
+    found = optimise(problem, "cost_of_transport", 20)
+    assert found.n_evaluations <= 20 and found.value <= cot[best]
+    return found
+
+
 def test_polar_lobe_depth_beats_the_grid_in_20_simulations():
     # cost of transport against the lobe depth b has an interior minimum (b about 0.07 here)
     problem = polar_problem()
-    amplitudes = np.linspace(0.02, 0.2, 13)
-    rows = Evaluator(problem, ("cost_of_transport",))(amplitudes[:, None])
-    cot = np.array([r["cost_of_transport"] if r["feasible"] else np.inf for r in rows])
-    best = int(np.argmin(cot))
-    assert 0 < best < len(amplitudes) - 1  # not at a bound: the search has something to find
-    found = optimise(problem, "cost_of_transport", 20)
-    assert found.n_evaluations <= 20 and found.value <= cot[best]
+    found = least_cost_beats_the_grid(problem, np.linspace(0.02, 0.2, 13))
     # the variables are the formula's own: the found wheel is the formula with b written in
     from rftcore.model.outlines import polar
 
@@ -223,6 +229,40 @@ def test_cli_optimise_polar_matches_the_api(capsys):
     ):
         code, _, err = run_cli(capsys, "optimise", "polar", "--r", LOBED, *extra, *flags)
         assert code == 2 and message in err, err
+
+
+# A grousered rim (the outline issue's grousered(), the rft3d study's wheel): grouser height, thickness, radius.
+GROUSERS = {"grouser_thickness": 0.004, "segment_length": 0.002}
+
+
+def grouser_problem(bounds=None):
+    conditions = Conditions(omega=2.0, mass=5.0, width=0.05, gravity=3.71)
+    return DesignProblem("grousered", bounds or {"grouser_height": (0.002, 0.03)}, conditions, GROUSERS, SMOOTHED)
+
+
+def test_grouser_height_beats_the_grid_in_20_simulations():
+    # too short a grouser slips, too tall a one digs: the cost of transport has its least inside (about 8 mm)
+    found = least_cost_beats_the_grid(grouser_problem(), np.linspace(0.002, 0.03, 15))
+    assert found.history["grouser_height"].attrs == {"units": "m", "long_name": "grouser height above the rim"}
+
+
+def test_grousers_wider_than_their_pitch_are_infeasible():
+    problem = grouser_problem({"grouser_thickness": (0.01, 0.08)})  # 12 grousers on a 0.1 m rim: pitch 0.052 m
+    rows = Evaluator(problem)([[0.02], [0.07]])
+    assert rows[0]["feasible"] and rows[1]["status"] == "no_geometry" and "thickness" in rows[1]["reason"]
+
+
+def test_cli_optimise_grousered_matches_the_api(capsys):
+    import json
+
+    flags = ("--radius", "0.1", "--grousers", "12", "--grouser-thickness", "0.004", "--segment-length", "0.002")
+    code, out, _ = run_cli(
+        capsys, "optimise", "grousered", *flags, "--bounds", "grouser_height=0.002:0.03", "--objective",
+        "cost_of_transport", "--omega", "2", "--mass", "5", "--tread-width", "0.05", "--gravity", "3.71", "--json",
+    )  # fmt: skip
+    found = optimise(grouser_problem(), "cost_of_transport", 20)
+    doc = json.loads(out)
+    assert code == 0 and doc["x"] == found.x and doc["value"] == found.value
 
 
 def run_cli(capsys, *argv):

@@ -29,7 +29,7 @@ from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import sweep
 from rftcore.model import media
 from rftcore.model.expressions import parameter_names
-from rftcore.model.outlines import polar
+from rftcore.model.outlines import grousered, polar
 from rftcore.model.status import Status
 
 #: Each design's continuous variables: name -> (units, long_name); every other parameter of the design is fixed.
@@ -40,6 +40,11 @@ DESIGN_VARIABLES = {
         "vertex_depth_fraction": ("1", "tread vertex depth / tread height"),
         "width": ("m", "tread vertex offset from the tread axis (triangle width)"),
     },
+    "grousered": {
+        "grouser_height": ("m", "grouser height above the rim"),
+        "grouser_thickness": ("m", "grouser thickness"),
+        "radius": ("m", "rim radius"),
+    },
 }
 #: Defaults of the fixed design parameters (the thesis' studies: config four_spoke, superball, triangle_wheel).
 #: A ``polar`` wheel (the outline issue's r(phi)) has no fixed list of variables: they are the free parameters of
@@ -48,6 +53,14 @@ DESIGN_DEFAULTS = {
     "four-spoke": {"bend_angle": math.radians(160.0), "length": 0.25, "segments_per_bar": 45},
     "superball": {"chi": 1.0, "radius": 0.25, "n_segments": 200},
     "triangle": {"vertex_depth_fraction": 0.5, "height": 1.0, "width": 0.1771, "segments_per_bar": 45},
+    # the rft3d study's grousered wheel (config rft3d.grousered); segment_length None: outlines.grousered's default
+    "grousered": {
+        "radius": 0.1,
+        "n_grousers": 12,
+        "grouser_height": 0.01,
+        "grouser_thickness": 0.005,
+        "segment_length": None,
+    },
     "polar": {"r": None, "n_segments": 200, "segment_length": None},
 }
 #: The designs :class:`DesignProblem` takes.
@@ -154,6 +167,14 @@ class DesignProblem:
     def geometry(self, x):
         """The wheel at the variables ``x``; a polar formula that gives no wheel there raises ValueError."""
         p = self.parameters(x)
+        if self.design == "grousered":
+            return grousered(
+                p["radius"],
+                int(p["n_grousers"]),
+                p["grouser_height"],
+                thickness=p["grouser_thickness"],
+                segment_length=p["segment_length"],
+            )
         if self.design != "polar":
             return design_geometry(self.design, p)
         values = {n: p[n] for n in self.variables}
@@ -216,7 +237,7 @@ class Evaluator:
         for row, k in zip(rows, keys):
             try:
                 geometries.append(p.geometry(k))
-            except ValueError as exc:  # a polar formula with r <= 0 somewhere: no wheel, an infeasible design
+            except ValueError as exc:  # r <= 0 somewhere, grousers wider than their pitch: no wheel, infeasible
                 row.update(status="no_geometry", feasible=False, reason=str(exc))
         built = [row for row in rows if "status" not in row]
         if "drawbar_pull" in self.objectives:
