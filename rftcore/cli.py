@@ -339,6 +339,10 @@ def _add_condition_and_solver_arguments(sim):
     )
 
 
+#: ``rft slip-curve``'s slips where none are given: driving, from free rolling to nearly spinning in place.
+DEFAULT_SLIPS = "0:0.9:0.05"
+
+
 def _slip_grid(text):
     """START:STOP:STEP -> the slips from START to STOP (included) by STEP."""
     try:
@@ -526,7 +530,11 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--omega", type=float, default=1.0, help="rotation rate (clockwise), rad/s, > 0 (default 1)")
     sc.add_argument("--vz", type=float, default=0.0, help="vertical axle velocity, m/s (quasi-static; default 0)")
     sc.add_argument(
-        "--slips", type=_slip_grid, required=True, metavar="START:STOP:STEP", help="slip grid, stop included"
+        "--slips",
+        type=_slip_grid,
+        default=DEFAULT_SLIPS,
+        metavar="START:STOP:STEP",
+        help=f"slip grid, stop included (default {DEFAULT_SLIPS}: driving slips; negative slips brake)",
     )
     sc.add_argument(
         "--dynamic",
