@@ -36,7 +36,7 @@ from rftcore.model import outlines
 from rftcore.model.expressions import parameter_names
 from rftcore.model.media import MEDIA, load_medium
 from rftcore.model.media3d import Medium3D
-from rftcore.model.mesh import extruded
+from rftcore.model.mesh import UNITS, extruded, from_stl
 from rftcore.model.status import Status
 from rftcore.model.units import DEG
 from rftcore.output.archive import inspect_archive, open_archive, verify_archive
@@ -450,10 +450,39 @@ def _mesh_and_medium(sub, args, geometry):
             medium = Medium3D.matched(_medium(sub, args), mu_int, mu_surf)
         else:
             medium = Medium3D(mu_int, mu_surf, args.density)
-        mesh = extruded(geometry, args.tread_width, plate_thickness=args.plate_thickness)
+        mesh = _stl_mesh(sub, args, geometry) or extruded(
+            geometry, args.tread_width, plate_thickness=args.plate_thickness
+        )
     except ValueError as exc:
         _flag_error(sub, exc, given)
     return mesh, medium
+
+
+#: STL scales the 3D law reads (--scale, metres per file unit) and their units (rftcore.model.mesh.UNITS).
+_STL_SCALES = {factor: name for name, factor in UNITS.items()}
+#: An STL wheel's width (along the axle) and --tread-width agree to this, relative.
+STL_WIDTH_RTOL = 1e-6
+
+
+def _stl_mesh(sub, args, geometry):
+    """An outline STL under the 3D law: the file's own mesh (crown, lugs across the width), not its mid-plane
+    section extruded; None for every other design.  --tread-width must be the mesh's width (exit 2 otherwise)."""
+    if args.design != "outline" or Path(args.file).suffix.lower() != ".stl":
+        return None
+    scale = 1.0 if args.scale is None else args.scale
+    if scale not in _STL_SCALES:
+        sub.error(
+            f"--scale = {scale:g}: the 3D law reads an STL in m, cm, mm or in (--scale "
+            + ", ".join(f"{factor:g}" for factor in _STL_SCALES)
+            + ")"
+        )
+    mesh = from_stl(args.file, _STL_SCALES[scale], design="outline", symmetry=geometry.symmetry)
+    if not abs(args.tread_width - mesh.width) <= STL_WIDTH_RTOL * mesh.width:
+        sub.error(
+            f"--tread-width = {args.tread_width:g} m: the 3D law loads the STL's own mesh, {mesh.width:.6g} m wide "
+            f"along the axle; give --tread-width {mesh.width:.6g}"
+        )
+    return mesh
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -388,6 +388,30 @@ def test_planar_rhs_and_integrator_against_numpy_and_scipy():
 
 
 # ---------------------------------------------------------------- the command line
+def test_cli_rft3d_loads_an_stl_wheel_as_its_own_mesh(capsys):
+    from pathlib import Path
+
+    from rftcore.model.outlines import load_outline
+
+    stl = Path(__file__).parent.parent / "data" / "wheels" / "crowned_lugged_wheel.stl"
+    argv = f"forces outline --file {stl} --sinkage 0.01 --slip 0.2 --omega 1 --model rft3d --json".split()
+    assert main(argv + ["--tread-width", "0.1"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    medium = Medium3D.matched(GENERIC_SAND, 0.4, 0.4)
+    want = rft3d.loads(from_stl(stl, "m"), 0.01, slip=0.2, omega=1.0, medium=medium)
+    assert got["fx"] == pytest.approx(float(want["fx"]), rel=1e-12) and got["n_contact"] == int(want["n_contact"])
+    # the crown and the lugs matter: the mid-plane section extruded over the width is another wheel
+    section = rft3d.loads(extruded(load_outline(stl), 0.1), 0.01, slip=0.2, omega=1.0, medium=medium)
+    assert float(section["fz"]) > 2.0 * got["fz"]
+    for extra, message in (
+        (["--tread-width", "0.2"], "--tread-width = 0.2 m: the 3D law loads the STL's own mesh, 0.1 m wide"),
+        (["--tread-width", "0.1", "--scale", "0.002"], "--scale = 0.002: the 3D law reads an STL in m, cm, mm or in"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv + extra)
+        assert exc.value.code == 2 and message in capsys.readouterr().err
+
+
 def test_cli_forces_rft3d_json(capsys):
     argv = "forces cylinder --radius 0.1 --tread-width 0.1 --sinkage 0.02 --slip 0.3 --omega 1 --model rft3d"
     assert main(argv.split() + ["--slip-angle-deg", "10", "--mu-int", "0.4", "--mu-surf", "0.3", "--json"]) == 0
