@@ -255,6 +255,13 @@ def _medium(sub, args):
         medium = load_medium(args.medium_file) if args.medium_file else MEDIA[args.medium or "generic"]
     except ValueError as exc:
         sub.error(f"--medium-file: {exc}")
+    if not medium.verified and not getattr(args, "medium_warned", False):  # its numbers need the caveat: say so once
+        args.medium_warned = True
+        print(
+            f"{sub.prog}: warning: medium {medium.name!r}: its coefficients are not verified against their source "
+            f"({medium.reference}); docs/media.md",
+            file=sys.stderr,
+        )
     if args.zeta_hat is None:
         return medium
     try:

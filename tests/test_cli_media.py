@@ -49,3 +49,15 @@ def test_forces_use_the_chosen_medium(capsys):
         assert main(base + ["--medium", medium]) == 0
         loads.append(json.loads(capsys.readouterr().out))
     assert loads[1]["fz"] == pytest.approx(loads[0]["fz"] * 2.02 / 2.576, rel=1e-12)
+
+
+def test_an_unverified_medium_is_named_once_on_stderr(capsys):
+    forces = ["forces", *WHEEL, "--sinkage", "0.01", "--slip", "0.2", "--omega", "1", "--json"]
+    rft3d = forces + ["--model", "rft3d", "--plate-thickness", "0.002"]  # reads the medium twice: warns once
+    for argv, medium in ((forces, "poppy_lp"), (rft3d, "poppy_cp")):
+        assert main(argv + ["--medium", medium]) == 0
+        out = capsys.readouterr()
+        assert json.loads(out.out)["fz"] > 0  # stdout stays the result
+        assert out.err.count(f"warning: medium {medium!r}: its coefficients are not verified") == 1, out.err
+    assert main(forces + ["--medium", "mars_mms"]) == 0
+    assert "warning" not in capsys.readouterr().err
