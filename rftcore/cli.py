@@ -27,6 +27,7 @@ import numpy as np
 
 from rftcore import __version__
 from rftcore.analysis import design_optimisation as dopt
+from rftcore.analysis.uncertainty import optimum_bands
 from rftcore.api import interaction
 from rftcore.api import rft3d as rft3d_api
 from rftcore.api.settings import Conditions, SolverSettings
@@ -1138,6 +1139,12 @@ def _add_optimise_parser(sub):
     o.add_argument("--slip-bounds", type=_slip_pair, default=None, metavar="LOW:HIGH", help="constraint on the slip")
     o.add_argument("--drawbar-slip", type=float, default=0.2, help="slip of --objective drawbar_pull (default 0.2)")
     o.add_argument("--threads", type=int, default=1, help="threads per batch of simulations (default 1)")
+    o.add_argument(
+        "--bands",
+        action="store_true",
+        help="how sure the optimum is: the same search at the sand's scale-factor nodes (eq. 1.5, chi = 1.26 +- "
+        "0.14: 2.5, 16, 50, 84, 97.5%%; five searches) and each variable's and the objective's 68%% and 95%% bands",
+    )
     opt.add_argument("--json", action="store_true", help="print the result as JSON (SI; NaN as null)")
 
 
@@ -1244,6 +1251,8 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
             sub.error(f"{flag} = {value}: must be a larger integer (see --help)")
     if args.pareto == args.objective:
         sub.error(f"--pareto {args.pareto}: must differ from --objective {args.objective}")
+    if args.bands and args.pareto is not None:
+        sub.error("--bands: applies to one objective, not to a --pareto front")
     try:
         return dopt.DesignProblem(
             args.design,
@@ -1260,6 +1269,11 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
         message = str(exc)
         flag = next((f for f in ("max_sinkage", "slip_bounds", "drawbar_slip") if message.startswith(f)), "bounds")
         sub.error(f"--{flag.replace('_', '-')}: {message}")
+
+
+def _float(value) -> float:
+    """A JSON-ready number (None for NaN) back as a float."""
+    return math.nan if value is None else float(value)
 
 
 def _json_value(value):
@@ -1280,10 +1294,10 @@ def _optimise(sub, args) -> int:
         doc = {"front": rows, **{k: _json_value(v) for k, v in front.attrs.items()}}
         ok = bool(rows)
     else:
+        k = len(problem.names)
+        budget = args.budget or (20 if k == 1 else int(np.prod(dopt.default_initial_grid(k))) + 39)
         try:
-            k = len(problem.names)
-            default = 20 if k == 1 else int(np.prod(dopt.default_initial_grid(k))) + 39
-            found = dopt.optimise(problem, args.objective, args.budget or default)
+            found = dopt.optimise(problem, args.objective, budget)
         except ValueError as exc:
             sub.error(f"--budget: {exc}")
         doc = {
@@ -1294,6 +1308,10 @@ def _optimise(sub, args) -> int:
             "n_evaluations": found.n_evaluations,
         }
         ok = found.x is not None
+        if args.bands:
+            bands = optimum_bands(problem, args.objective, budget)
+            doc["bands"] = {k: {f: _json_value(v) for f, v in b.items()} for k, b in bands["bands"].items()}
+            doc["nodes"] = [{k: _json_value(v) if k != "x" else v for k, v in n.items()} for n in bands["nodes"]]
     if args.json:
         print(json.dumps(doc, allow_nan=False))
         return 0 if ok else 1
@@ -1312,6 +1330,13 @@ def _optimise(sub, args) -> int:
         print(f"{name:<22}{value:.6g}{deg}")
     print(f"{args.objective:<22}{found.value:.6g} {dopt.OBJECTIVES[args.objective][2]}")
     print(f"simulations           {found.n_evaluations}")
+    if args.bands:
+        print("bands from the sand's scale factor (chi = 1.26 +- 0.14, eq. 1.5; the search at five chi quantiles):")
+        print(f"{'':<22}{'nominal':>12}{'68% low':>12}{'68% high':>12}{'95% low':>12}{'95% high':>12}  monotone")
+        for name, b in doc["bands"].items():
+            cells = "".join(f"{_float(b[k]):>12.6g}" for k in ("nominal", "low_68", "high_68", "low_95", "high_95"))
+            print(f"{args.objective if name == 'value' else name:<22}{cells}  {b['monotone']}")
+        print(f"simulations           {sum(n['n_evaluations'] for n in doc['nodes'])} (the five searches)")
     return 0
 
 

@@ -2,6 +2,7 @@
 non-dominated by the grid, failed designs are infeasible, and the searches are deterministic."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from rftcore.analysis.design_optimisation import (
 from rftcore.api.cubes import run_chunk
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.config import grid, validate_config
+from rftcore.model.media import GENERIC_SAND
 from rftcore.studies.sweep_cubes import sweep_spec
 
 DEG = math.pi / 180
@@ -263,6 +265,27 @@ def test_cli_optimise_grousered_matches_the_api(capsys):
     found = optimise(grouser_problem(), "cost_of_transport", 20)
     doc = json.loads(out)
     assert code == 0 and doc["x"] == found.x and doc["value"] == found.value
+    run = ("--omega", "2", "--mass", "5", "--tread-width", "0.05")
+    bounds = ("--bounds", "grouser_height=0.002:0.03")
+    code, _, err = run_cli(capsys, "optimise", "grousered", *flags, *bounds, "--pareto", "power", "--bands", *run)
+    assert code == 2 and "--bands: applies to one objective" in err
+
+
+def test_optimum_bands_search_at_each_chi_node():
+    from rftcore.analysis.uncertainty import optimum_bands, zeta_factors
+
+    problem, p = grouser_problem(), (0.16, 0.5, 0.84)
+    out = optimum_bands(problem, "cost_of_transport", 12, probabilities=p)
+    nominal = optimise(problem, "cost_of_transport", 12)  # chi = 1.26: the problem itself
+    assert out["nodes"][1]["x"] == nominal.x and out["nodes"][1]["value"] == nominal.value
+    for node, factor in zip(out["nodes"], zeta_factors(p)):  # each node: the search in that sand, on its own
+        sand = GENERIC_SAND.with_zeta_hat(GENERIC_SAND.zeta_hat * factor)
+        alone = optimise(replace(problem, conditions=replace(problem.conditions, medium=sand)), "cost_of_transport", 12)
+        assert node["x"] == alone.x and node["n_evaluations"] == alone.n_evaluations <= 12
+    b = out["bands"]["grouser_height"]
+    heights = [n["x"]["grouser_height"] for n in out["nodes"]]
+    assert b["nominal"] == nominal.x["grouser_height"] and (b["low_68"], b["high_68"]) == (min(heights), max(heights))
+    assert set(out["bands"]) == {"grouser_height", "value"}
 
 
 def run_cli(capsys, *argv):

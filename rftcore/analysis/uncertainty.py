@@ -15,6 +15,7 @@ quantiles are the outputs at those nodes, so the 68% band is the range over the 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from itertools import product
 
 import numpy as np
@@ -95,6 +96,30 @@ def table_2_4_bands(
             }
         )
     return rows, residuals
+
+
+def optimum_bands(
+    problem: DesignProblem, objective: str = "v", budget: int = 20, probabilities=DEFAULT_PROBABILITIES
+) -> dict:
+    """A design optimum and how sure it is: :func:`optimise` at the zeta of each chi node (eq. 1.5; the problem's
+    medium scaled by :func:`zeta_factors`), and :func:`band` of each variable and of the objective over the nodes.
+
+    The nominal node (chi = 1.26, zeta factor 1) is the problem itself, so its answer is ``optimise(problem)``'s.
+    Returns {"objective", "probabilities", "nodes": [{chi, zeta_factor, x, value, n_evaluations}], "bands":
+    {variable or "value": band}}; a node without a feasible design gives NaN there (and NaN bands).
+    """
+    rows = []
+    sand = problem.conditions.medium
+    for chi, factor in zip(chi_nodes(probabilities), zeta_factors(probabilities)):
+        conditions = replace(problem.conditions, medium=sand.with_zeta_hat(sand.zeta_hat * factor))
+        found = optimise(replace(problem, conditions=conditions), objective, budget)
+        x = found.x or {n: math.nan for n in problem.names}
+        rows.append(
+            {"chi": chi, "zeta_factor": factor, "x": x, "value": found.value, "n_evaluations": found.n_evaluations}
+        )
+    bands = {n: band([r["x"][n] for r in rows], probabilities) for n in problem.names}
+    bands["value"] = band([r["value"] for r in rows], probabilities)
+    return {"objective": objective, "probabilities": list(probabilities), "nodes": rows, "bands": bands}
 
 
 def optimum_angle_bands(
