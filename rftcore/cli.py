@@ -583,6 +583,7 @@ def build_parser() -> argparse.ArgumentParser:
     so = slc.add_mutually_exclusive_group()
     so.add_argument("--json", action="store_true", help="print the curves as JSON (NaN as null)")
     so.add_argument("--csv", metavar="FILE.csv", help="write the curves as CSV (a .csv file in an existing folder)")
+    _add_rft3d_arguments(slc)
     _add_optimise_parser(sub)
     ver = sub.add_parser("verify-archive", help="check a results archive: checksums, manifest, NetCDF files open")
     ver.add_argument("archive", metavar="FILE", help="a .tar.gz written by rftcore.output.archive.write_archive")
@@ -812,9 +813,7 @@ def _simulate3d(sub, args) -> int:
     """``rft simulate --model rft3d``: planar dynamics under the 3D law (docs/rft3d.md); F_y, M_x, M_z reported."""
     if args.trajectory is not None:
         sub.error("--trajectory: not available with --model rft3d")
-    angle = 0.0 if args.slip_angle_deg is None else args.slip_angle_deg
-    if not (math.isfinite(angle) and abs(angle) < 90.0):
-        sub.error(f"--slip-angle-deg = {angle:g} deg: must be a finite angle in (-90, 90) deg")
+    angle = _slip_angle(sub, args)
     geometry, conditions, solver = _inputs(sub, args)
     mesh, medium = _mesh_and_medium(sub, args, geometry)
     # the 3D dynamics average over whole tread periods of the second half of the run (exact mode's duration)
@@ -958,12 +957,18 @@ def _forces(sub, args) -> int:
     return 0
 
 
-def _forces3d(sub, args, geometry, kwargs) -> int:
-    """``rft forces --model rft3d``: the 3D law's loads, with the lateral force and the moments about x and z."""
-    _check_omega(sub, args.omega, False, args.slip is not None)
+def _slip_angle(sub, args) -> float:
+    """--slip-angle-deg (default 0), deg, checked (exit 2 naming the flag)."""
     angle = 0.0 if args.slip_angle_deg is None else args.slip_angle_deg
     if not (math.isfinite(angle) and abs(angle) < 90.0):
         sub.error(f"--slip-angle-deg = {angle:g} deg: must be a finite angle in (-90, 90) deg")
+    return angle
+
+
+def _forces3d(sub, args, geometry, kwargs) -> int:
+    """``rft forces --model rft3d``: the 3D law's loads, with the lateral force and the moments about x and z."""
+    _check_omega(sub, args.omega, False, args.slip is not None)
+    angle = _slip_angle(sub, args)
     if not math.isfinite(args.phase_deg):
         sub.error(f"--phase-deg = {args.phase_deg:g} deg: must be a finite angle")
     mesh, medium = _mesh_and_medium(sub, args, geometry)
@@ -997,6 +1002,8 @@ def _forces3d(sub, args, geometry, kwargs) -> int:
 
 
 CURVE_COLUMNS = ("slip", "vx", "sinkage", "drawbar_pull", "torque", "power", "efficiency", "status")
+#: Under the 3D law the lateral force and the moments about x and z too (rftcore.api.rft3d.slip_curve).
+CURVE_COLUMNS_3D = (*CURVE_COLUMNS[:4], "lateral_force", *CURVE_COLUMNS[4:-1], "mx", "mz", "status")
 
 
 #: A slip difference between the free wheel and the quasi-static curve beyond this is pointed out (the cylinder's
@@ -1007,18 +1014,39 @@ SLIP_CURVES_APART = 0.05
 def _slip_curve(sub, args) -> int:
     if args.csv is not None:  # before anything runs
         _check_output_path(sub, "--csv", args.csv, ".csv")
+    _check_model_flags(sub, args)
     geometry, kwargs = _interaction_inputs(sub, args)
     _check_omega(sub, args.omega, True, False)
     if not (isinstance(args.threads, int) and args.threads >= 1):
         sub.error(f"--threads = {args.threads}: must be an integer >= 1")
     given = {"width": _spelling(args, "tread_width", "--tread-width")}
+    columns = CURVE_COLUMNS
     try:
-        qs = interaction.slip_curve(
-            geometry, args.slips, args.mass, omega=args.omega, vz=args.vz, spring_mass=args.spring_mass, **kwargs
-        )
+        if args.model == "rft3d":
+            if args.dynamic:
+                sub.error("--dynamic: the free-wheel runs use the 2D law; with --model rft3d the curve is quasi-static")
+            columns = CURVE_COLUMNS_3D
+            mesh, medium = _mesh_and_medium(sub, args, geometry)
+            angle = _slip_angle(sub, args)
+            qs = rft3d_api.slip_curve(
+                mesh,
+                args.slips,
+                args.mass,
+                omega=args.omega,
+                slip_angle=angle * DEG,
+                vz=args.vz,
+                spring_mass=args.spring_mass,
+                medium=medium,
+                gravity=kwargs["gravity"],
+                phase_average=kwargs["phase_average"],
+            )
+        else:
+            qs = interaction.slip_curve(
+                geometry, args.slips, args.mass, omega=args.omega, vz=args.vz, spring_mass=args.spring_mass, **kwargs
+            )
     except ValueError as exc:
         _flag_error(sub, exc, given)
-    qs = {k: qs[k] for k in CURVE_COLUMNS}
+    qs = {k: qs[k] for k in columns}
     qs["status"] = [interaction.EquilibriumStatus(int(c)).name.lower() for c in qs["status"]]
     curves = {"quasi_static": qs}
     if args.dynamic:
@@ -1046,13 +1074,13 @@ def _slip_curve(sub, args) -> int:
     all_ok = all(s == "ok" for c in curves.values() for s in c["status"])
     if args.json:
         doc = {
-            name: {k: [v if isinstance(v, str) else _finite_or_none(float(v)) for v in c[k]] for k in CURVE_COLUMNS}
+            name: {k: [v if isinstance(v, str) else _finite_or_none(float(v)) for v in c[k]] for k in columns}
             for name, c in curves.items()
         }
         print(json.dumps(doc, allow_nan=False))
         return 0 if all_ok else 1
     rows = [
-        {"method": name, **{k: (c[k][i] if k == "status" else float(c[k][i])) for k in CURVE_COLUMNS}}
+        {"method": name, **{k: (c[k][i] if k == "status" else float(c[k][i])) for k in columns}}
         for name, c in curves.items()
         for i in range(len(c["slip"]))
     ]
@@ -1064,11 +1092,11 @@ def _slip_curve(sub, args) -> int:
             return 1
         print(f"wrote {args.csv}: {len(rows)} rows ({', '.join(curves)})")
         return 0 if all_ok else 1
-    units = {"vx": "m/s", "sinkage": "m", "drawbar_pull": "N", "torque": "N m", "power": "W"}
-    head = [f"{k} ({units[k]})" if k in units else k for k in CURVE_COLUMNS]
+    units = {"vx": "m/s", "sinkage": "m", "drawbar_pull": "N", "lateral_force": "N", "torque": "N m", "power": "W"}
+    head = [f"{k} ({units[k]})" if k in units else k for k in columns]
     print("method        " + "  ".join(f"{h:>14}" for h in head))
     for row in rows:
-        cells = [f"{row[k]:>14}" if k == "status" else f"{row[k]:>14.6g}" for k in CURVE_COLUMNS]
+        cells = [f"{row[k]:>14}" if k == "status" else f"{row[k]:>14.6g}" for k in columns]
         print(f"{row['method']:<14}" + "  ".join(cells))
     if args.dynamic:
         apart = np.abs(np.asarray(curves["dynamic"]["slip"]) - np.asarray(qs["slip"])[ok])

@@ -412,6 +412,26 @@ def test_cli_rft3d_loads_an_stl_wheel_as_its_own_mesh(capsys):
         assert exc.value.code == 2 and message in capsys.readouterr().err
 
 
+def test_cli_slip_curve_rft3d_with_side_slip(capsys):
+    rim = "grousered --radius 0.1 --grousers 12 --grouser-height 0.01 --grouser-thickness 0.005 --tread-width 0.15"
+    argv = f"slip-curve {rim} --mass 10 --slips 0:0.8:0.4 --model rft3d --slip-angle-deg 10 --json".split()
+    assert main(argv) == 0
+    got = json.loads(capsys.readouterr().out)["quasi_static"]
+    mesh = extruded(grousered(0.1, 12, 0.01, thickness=0.005), 0.15)
+    want = rft3d.slip_curve(mesh, [0.0, 0.4, 0.8], 10.0, slip_angle=10 * math.pi / 180,
+                            medium=Medium3D.matched(GENERIC_SAND, 0.4, 0.4))  # fmt: skip
+    for key in ("drawbar_pull", "lateral_force", "sinkage", "torque", "mx", "mz"):
+        np.testing.assert_array_equal(got[key], want[key], err_msg=key)
+    assert all(v < 0 for v in got["lateral_force"])  # the sand resists the axle's sideways motion
+    for extra, message in (
+        (["--dynamic"], "--dynamic: the free-wheel runs use the 2D law"),
+        (["--slip-angle-deg", "95"], "--slip-angle-deg = 95 deg: must be a finite angle in (-90, 90)"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv + extra)
+        assert exc.value.code == 2 and message in capsys.readouterr().err
+
+
 def test_cli_forces_rft3d_json(capsys):
     argv = "forces cylinder --radius 0.1 --tread-width 0.1 --sinkage 0.02 --slip 0.3 --omega 1 --model rft3d"
     assert main(argv.split() + ["--slip-angle-deg", "10", "--mu-int", "0.4", "--mu-surf", "0.3", "--json"]) == 0
