@@ -965,27 +965,30 @@ def _slip_angle(sub, args) -> float:
     return angle
 
 
+def _law3d(sub, args, geometry, kwargs):
+    """The mesh and the keyword arguments the 3D API's loads and slip curve share (side slip, vz, omega, medium,
+    gravity, phases), from the flags (exit 2 naming the flag)."""
+    angle = _slip_angle(sub, args)
+    mesh, medium = _mesh_and_medium(sub, args, geometry)
+    law = dict(
+        slip_angle=angle * DEG,
+        vz=args.vz,
+        omega=args.omega,
+        medium=medium,
+        gravity=kwargs["gravity"],
+        phase_average=kwargs["phase_average"],
+    )
+    return mesh, law
+
+
 def _forces3d(sub, args, geometry, kwargs) -> int:
     """``rft forces --model rft3d``: the 3D law's loads, with the lateral force and the moments about x and z."""
     _check_omega(sub, args.omega, False, args.slip is not None)
-    angle = _slip_angle(sub, args)
     if not math.isfinite(args.phase_deg):
         sub.error(f"--phase-deg = {args.phase_deg:g} deg: must be a finite angle")
-    mesh, medium = _mesh_and_medium(sub, args, geometry)
+    mesh, law = _law3d(sub, args, geometry, kwargs)
     try:
-        r = rft3d_api.loads(
-            mesh,
-            args.sinkage,
-            args.vx,
-            slip=args.slip,
-            slip_angle=angle * DEG,
-            vz=args.vz,
-            omega=args.omega,
-            phase=args.phase_deg * DEG,
-            medium=medium,
-            gravity=kwargs["gravity"],
-            phase_average=kwargs["phase_average"],
-        )
+        r = rft3d_api.loads(mesh, args.sinkage, args.vx, slip=args.slip, phase=args.phase_deg * DEG, **law)
     except ValueError as exc:
         _flag_error(sub, exc)
     notes = {
@@ -1026,20 +1029,8 @@ def _slip_curve(sub, args) -> int:
             if args.dynamic:
                 sub.error("--dynamic: the free-wheel runs use the 2D law; with --model rft3d the curve is quasi-static")
             columns = CURVE_COLUMNS_3D
-            mesh, medium = _mesh_and_medium(sub, args, geometry)
-            angle = _slip_angle(sub, args)
-            qs = rft3d_api.slip_curve(
-                mesh,
-                args.slips,
-                args.mass,
-                omega=args.omega,
-                slip_angle=angle * DEG,
-                vz=args.vz,
-                spring_mass=args.spring_mass,
-                medium=medium,
-                gravity=kwargs["gravity"],
-                phase_average=kwargs["phase_average"],
-            )
+            mesh, law = _law3d(sub, args, geometry, kwargs)
+            qs = rft3d_api.slip_curve(mesh, args.slips, args.mass, spring_mass=args.spring_mass, **law)
         else:
             qs = interaction.slip_curve(
                 geometry, args.slips, args.mass, omega=args.omega, vz=args.vz, spring_mass=args.spring_mass, **kwargs
