@@ -2,6 +2,7 @@
 ``rft animate DESIGN [flags] --output FILE.gif``, ``rft forces DESIGN [flags] --sinkage H (--slip S | --vx V)
 --omega W``, ``rft slip-curve DESIGN [flags] --mass M --slips START:STOP:STEP [--dynamic]``,
 ``rft optimise DESIGN --bounds NAME=LOW:HIGH [--objective O] [--pareto O2] [conditions] [--json]``,
+``rft sweep DESIGN [flags] --omega GRID --mass GRID [--drawbar GRID] [--gravity GRID] --output FILE.nc``,
 ``rft verify-archive FILE``, ``rft open-archive FILE``.  DESIGN is a built-in design or the user's own:
 ``outline --file F.csv|.npy|.svg|.stl [--scale S]``, ``polar --r EXPR`` or ``grousered`` (docs/outlines.md).
 
@@ -30,6 +31,7 @@ from rftcore.analysis import design_optimisation as dopt
 from rftcore.analysis.uncertainty import optimum_bands
 from rftcore.api import interaction
 from rftcore.api import rft3d as rft3d_api
+from rftcore.api.cubes import condition_cube
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import simulate
 from rftcore.model import geometry as geo
@@ -38,11 +40,11 @@ from rftcore.model.expressions import parameter_names
 from rftcore.model.media import MEDIA, load_medium
 from rftcore.model.media3d import Medium3D
 from rftcore.model.mesh import UNITS, extruded, from_stl
-from rftcore.model.status import Status
+from rftcore.model.status import Status, status_summary
 from rftcore.model.units import DEG
 from rftcore.output.archive import inspect_archive, open_archive, verify_archive
 from rftcore.output.files import write_table
-from rftcore.output.netcdf import write_netcdf
+from rftcore.output.netcdf import provenance, write_netcdf
 from rftcore.studies import animations
 
 SOLID = ("superball", "cylinder")
@@ -271,8 +273,31 @@ def _medium(sub, args):
         sub.error(f"--zeta-hat: {exc}")
 
 
-def _add_condition_and_solver_arguments(sim):
-    c = sim.add_argument_group("conditions (SI)")
+def _value_grid(text):
+    """A number, a list a,b,c or START:STOP:STEP (stop included) -> the values (``rft sweep``'s condition grids)."""
+    try:
+        if ":" in text:
+            start, stop, step = (float(p) for p in text.split(":"))
+            if not (all(math.isfinite(x) for x in (start, stop, step)) and step != 0.0):
+                raise ValueError
+            n = math.floor((stop - start) / step + 1e-9) + 1
+            if not 1 <= n <= 100_000:
+                raise ValueError
+            return [round(start + i * step, 12) for i in range(n)]
+        return [float(p) for p in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected a number, a list a,b,c or START:STOP:STEP (finite, non-zero step, stop included)"
+        ) from None
+
+
+def _add_condition_and_solver_arguments(sim, grids: bool = False):
+    """The conditions and solver flags; with ``grids`` (``rft sweep``) mass, omega, drawbar and gravity take a grid
+    (:func:`_value_grid`) and give one dimension each where they hold more than one value."""
+    number = _value_grid if grids else float
+    c = sim.add_argument_group(
+        "conditions (SI)" + ("; mass, omega, drawbar, gravity: V, a,b,c or START:STOP:STEP" if grids else "")
+    )
     c.add_argument(
         "--tread-width",
         "--width",
@@ -282,16 +307,18 @@ def _add_condition_and_solver_arguments(sim):
         required=True,
         help="tread width D into the plane, m (config tread_width; old name --width)",
     )
-    c.add_argument("--mass", type=float, required=True, help="wheel mass m, kg")
+    c.add_argument("--mass", type=number, required=True, help="wheel mass m, kg")
     om = c.add_mutually_exclusive_group(required=True)
     om.add_argument(
         "--omega",
-        type=float,
+        type=number,
         help="rotation rate (clockwise), rad/s, > 0: the wheel turns clockwise and drives toward +x",
     )
-    om.add_argument("--omega-deg-per-s", type=float, help="rotation rate (clockwise), deg/s, > 0")
-    c.add_argument("--gravity", type=float, default=9.81, help="m/s^2 (default 9.81)")
-    c.add_argument("--drawbar", type=float, default=0.0, help="drawbar force opposing +x, N (default 0)")
+    om.add_argument("--omega-deg-per-s", type=number, help="rotation rate (clockwise), deg/s, > 0")
+    c.add_argument("--gravity", type=number, default=[9.81] if grids else 9.81, help="m/s^2 (default 9.81)")
+    c.add_argument(
+        "--drawbar", type=number, default=[0.0] if grids else 0.0, help="drawbar force opposing +x, N (default 0)"
+    )
     c.add_argument(
         "--zeta-hat",
         type=float,
@@ -585,6 +612,24 @@ def build_parser() -> argparse.ArgumentParser:
     so.add_argument("--csv", metavar="FILE.csv", help="write the curves as CSV (a .csv file in an existing folder)")
     _add_rft3d_arguments(slc)
     _add_optimise_parser(sub)
+    swp = sub.add_parser(
+        "sweep",
+        help="one wheel (any design, your own outline too) over grids of omega, mass, drawbar and gravity, as a "
+        "NetCDF cube",
+        description="Simulate the wheel at every point of the grids (one batched call; Ctrl-C leaves no file) and "
+        "write a CF-1.10 NetCDF cube: one dimension per condition given more than one value, every field with units "
+        "and long names, failed points NaN with their status. Exits 1 when some point is not ok (the cube is "
+        "written).",
+    )
+    _add_design_arguments(swp)
+    _add_condition_and_solver_arguments(swp, grids=True)
+    swp.set_defaults(averaging="exact")  # as the workflow's cubes: the settled average, the thesis window beside it
+    sw = swp.add_argument_group("output")
+    sw.add_argument(
+        "--output", "-o", required=True, metavar="FILE.nc", help="the cube (a .nc file in an existing folder)"
+    )
+    sw.add_argument("--threads", type=int, default=1, help="threads (default 1; numbers do not depend on it)")
+    sw.add_argument("--quiet", action="store_true", help="no progress counter on stderr")
     ver = sub.add_parser("verify-archive", help="check a results archive: checksums, manifest, NetCDF files open")
     ver.add_argument("archive", metavar="FILE", help="a .tar.gz written by rftcore.output.archive.write_archive")
     opn = sub.add_parser(
@@ -1406,6 +1451,7 @@ def main(argv=None) -> int:
         parser.print_help(sys.stderr)
         parser.exit(2)
     args = parser.parse_args(argv)
+    args.argv = argv  # the command as given, for the provenance of what it writes
     sub = parser._subparsers._group_actions[0].choices[args.command]
     try:
         return _run(sub, args)
@@ -1415,6 +1461,36 @@ def main(argv=None) -> int:
         except (OSError, ValueError):
             pass
         return 1
+
+
+def _sweep(sub, args) -> int:
+    """``rft sweep``: the cube of one wheel over condition grids (api.cubes.condition_cube)."""
+    _check_output_path(sub, "--output", args.output, ".nc")
+    if not (isinstance(args.threads, int) and args.threads >= 1):
+        sub.error(f"--threads = {args.threads}: must be an integer >= 1")
+    omega = args.omega if args.omega is not None else [w * DEG for w in args.omega_deg_per_s]
+    grids = {"omega": omega, "mass": args.mass, "drawbar": args.drawbar, "gravity": args.gravity}
+    probe = copy.copy(args)  # the shared flags' checks at the grids' first values
+    probe.omega, probe.omega_deg_per_s = omega[0], None
+    probe.mass, probe.drawbar, probe.gravity = args.mass[0], args.drawbar[0], args.gravity[0]
+    geometry, conditions, solver = _inputs(sub, probe)
+    swept = {name: values for name, values in grids.items() if len(values) > 1}
+    conditions = replace(conditions, **{name: values[0] for name, values in grids.items() if len(values) == 1})
+    given = {"omega": "--omega" if args.omega is not None else "--omega-deg-per-s"}
+    try:
+        cube = condition_cube(
+            geometry, conditions, solver, swept or {"omega": omega}, threads=args.threads, progress=not args.quiet
+        )
+    except ValueError as exc:
+        _flag_error(sub, exc, given)
+    record = {"command": ["rft", *args.argv], "design": geometry.design, "medium": conditions.medium.name}
+    attrs = provenance(None)
+    attrs["config_json"] = json.dumps(record)
+    write_netcdf(cube, args.output, attrs)
+    codes = cube["status"].values
+    dims = ", ".join(f"{d} {n}" for d, n in cube.sizes.items())
+    print(f"wrote {args.output}: {dims}; {status_summary(codes)}")
+    return 0 if bool(np.all(codes == Status.OK)) else 1
 
 
 def _run(sub, args) -> int:
@@ -1428,6 +1504,8 @@ def _run(sub, args) -> int:
         return _slip_curve(sub, args)
     if args.command == "optimise":
         return _optimise(sub, args)
+    if args.command == "sweep":
+        return _sweep(sub, args)
     if args.command == "verify-archive":
         return _verify_archive(args)
     return _open_archive(args)

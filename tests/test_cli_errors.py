@@ -68,6 +68,7 @@ ANIMATE = [
 FORCES = ["forces", "cylinder", "--radius", "0.13", "--width", "0.16", "--sinkage", "0.01", "--omega", "1"]
 SLIP_CURVE = ["slip-curve", "cylinder", "--radius", "0.13", "--width", "0.16", "--mass", "13"]
 OPTIMISE = ["optimise", "four-spoke", "--tread-width", "0.01", "--mass", "68", "--omega", "5"]
+SWEEP = ["sweep", "cylinder", "--radius", "0.1", "--tread-width", "0.05", "--output", "cube.nc"]
 
 CASES = [
     # simulate, four-spoke: design, conditions, solver
@@ -229,6 +230,16 @@ CASES = [
     ("optimise", OPTIMISE + ["--bounds", "length=0.1:0.5", "--slip-bounds", "0.5:0.1"], "--slip-bounds"),
     ("optimise", OPTIMISE + ["--bounds", "length=0.1:0.5", "--objective", "speed"], "--objective"),
     ("optimise", OPTIMISE[:1] + ["cylinder", "--radius", "0.1", *OPTIMISE[2:], "--bounds", "radius=0.1:0.2"], "design"),
+    # sweep: the grids are checked value by value before anything runs
+    ("sweep", SWEEP + ["--mass", "2,-1", "--omega", "1"], "--mass"),
+    ("sweep", SWEEP + ["--mass", "2", "--omega", "1:3:0"], "--omega"),
+    ("sweep", SWEEP + ["--mass", "2", "--omega", "1,0"], "--omega"),
+    ("sweep", SWEEP + ["--mass", "2", "--omega-deg-per-s", "30,-30"], "--omega-deg-per-s"),
+    ("sweep", SWEEP + ["--mass", "2", "--omega", "1", "--gravity", "9.81,nan"], "--gravity"),
+    ("sweep", SWEEP + ["--mass", "2", "--omega", "1", "--drawbar", "a,b"], "--drawbar"),
+    ("sweep", SWEEP + ["--mass", "2", "--omega", "1", "--threads", "0"], "--threads"),
+    ("sweep", SWEEP[:-1] + ["cube.txt", "--mass", "2", "--omega", "1"], "--output"),
+    ("sweep", SWEEP + ["--mass", "2", "--omega", "1", "--chi", "2"], "--chi"),
     # the top-level parser (no arguments at all prints the whole help: tests/test_cli_interface.py)
     ("rft", ["simulat"], "simulat"),
 ]
@@ -246,7 +257,7 @@ def _id(case):
 def test_every_subcommand_has_cases():
     parser = build_parser()
     commands = set(parser._subparsers._group_actions[0].choices)
-    expected = {"simulate", "animate", "forces", "slip-curve", "optimise", "verify-archive", "open-archive"}
+    expected = {"simulate", "animate", "forces", "slip-curve", "optimise", "sweep", "verify-archive", "open-archive"}
     assert commands == expected, "new subcommand: add its bad flags"
     assert {_fields(c)[0] for c in CASES} == commands | {"rft"}
     assert len(CASES) >= 60

@@ -163,3 +163,36 @@ def test_animate_draws_a_user_outline(tmp_path, capsys):
     assert main([*argv, "--frames", "2", "--dpi", "30", "--output", str(out), "--quiet"]) in (0, 1)
     with Image.open(out) as gif:
         assert gif.n_frames == 2
+
+
+def test_sweep_writes_the_cube_of_a_users_wheel(tmp_path, capsys):
+    import xarray as xr
+
+    from rftcore.api.cubes import condition_cube
+    from rftcore.api.settings import Conditions, SolverSettings
+
+    out = tmp_path / "rim.nc"
+    argv = ["sweep", "polar", "--r", LUGGED, "--segments", "64", "--tread-width", "0.05", "--gravity", "3.71"]
+    assert main([*argv, "--mass", "2:4:2", "--omega", "1,3", "--output", str(out), "--quiet"]) in (0, 1)
+    printed = capsys.readouterr().out
+    cube = xr.load_dataset(out)
+    assert printed.startswith(f"wrote {out}: omega 2, mass 2; ")  # dims in the order omega, mass, drawbar, gravity
+    record = json.loads(cube.attrs["config_json"])
+    assert cube.attrs["Conventions"] == "CF-1.10" and record["command"][:3] == ["rft", "sweep", "polar"]
+    solver = SolverSettings(averaging="exact", contact_smoothing=1e-4)  # the CLI's defaults for a solid wheel
+    want = condition_cube(polar(LUGGED, 64), Conditions(omega=1.0, mass=2.0, width=0.05, gravity=3.71), solver,
+                          {"omega": [1.0, 3.0], "mass": [2.0, 4.0]})  # fmt: skip
+    for name in ("v_avg", "power_avg", "status", "thesis_v_avg"):
+        np.testing.assert_array_equal(cube[name].values, want[name].values, err_msg=name)
+    # a point that fails is NaN with its status, the cube is written, the exit code says so
+    starved = tmp_path / "starved.nc"
+    assert main([*argv, "--mass", "2", "--omega", "1,3", "--max-steps", "30", "--output", str(starved), "--quiet"]) == 1
+    assert "step_budget 2" in capsys.readouterr().out and np.isnan(xr.load_dataset(starved)["v_avg"]).all()
+    for extra, message in (
+        (["--mass", "2,-1", "--omega", "1"], "--mass: mass = -1.0 kg"),
+        (["--mass", "2", "--omega", "1:3:0"], "--omega: '1:3:0': expected a number, a list a,b,c or START:STOP:STEP"),
+        (["--mass", "2", "--omega", "1", "--output", str(tmp_path / "rim.txt")], "--output: path"),
+    ):
+        output = [] if "--output" in extra else ["--output", str(tmp_path / "x.nc")]
+        assert message in _exit([*argv, *extra, *output], capsys)
+        assert not (tmp_path / "x.nc").exists()

@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 from test_config import SCHEMA
 
-from rftcore import Conditions, four_spoke, simulate, superball
+from rftcore import Conditions, SolverSettings, four_spoke, simulate, superball
 from rftcore.api.cubes import merge_chunks, point_inputs, run_chunk, transient_bias
 from rftcore.config import validate_config
 from rftcore.model.status import Status
@@ -154,3 +154,30 @@ def test_exact_runs_carry_the_thesis_window_digit_for_digit(bend_angle_deg, omeg
     exact = simulate(wheel, conditions, SolverSettings(averaging="exact"))
     assert thesis.status == Status.OK and exact.thesis_status == Status.OK
     assert exact.thesis_v_avg == thesis.v_avg and exact.thesis_power_avg == thesis.power_avg
+
+
+def test_condition_cube_of_any_wheel_is_its_points_simulated(tmp_path):
+    from rftcore.api.cubes import condition_cube
+    from rftcore.model.outlines import polar
+
+    wheel = polar("0.1*(1 + 0.1*cos(6*phi))", 64)
+    base = Conditions(omega=2.0, mass=3.0, width=0.05, gravity=3.71)
+    solver = SolverSettings(averaging="exact", contact_smoothing=1e-4)
+    cube = condition_cube(wheel, base, solver, {"mass": [2.0, 4.0], "omega": [1.0, 2.0, 3.0]})
+    assert dict(cube.sizes) == {"mass": 2, "omega": 3} and cube["v_avg"].dims == ("mass", "omega")
+    assert float(cube["gravity"]) == 3.71 and float(cube["drawbar"]) == 0.0 and float(cube["tread_width"]) == 0.05
+    assert cube["omega"].attrs["units"] == "rad s-1" and "flag_meanings" in cube["status"].attrs
+    for i, mass in enumerate((2.0, 4.0)):
+        for j, omega in enumerate((1.0, 2.0, 3.0)):
+            alone = simulate(wheel, Conditions(omega=omega, mass=mass, width=0.05, gravity=3.71), solver)
+            point = cube.isel(mass=i, omega=j)
+            assert int(point["status"]) == alone.status  # ok or not, as the point alone
+            for name in ("v_avg", "power_avg", "thesis_v_avg"):  # NaN where it failed
+                np.testing.assert_array_equal(point[name].values, getattr(alone, name))
+    assert json.loads(cube.attrs["design_parameters_json"])["formula"] == "0.1*(1 + 0.1*cos(6*phi))"
+    write_netcdf(cube, tmp_path / "cube.nc")  # CF types throughout: it writes and reads back
+    xr.testing.assert_identical(xr.load_dataset(tmp_path / "cube.nc"), cube)
+    with pytest.raises(ValueError, match=r"mass = -1\.0 kg"):  # before anything runs
+        condition_cube(wheel, base, solver, {"mass": [2.0, -1.0]})
+    with pytest.raises(ValueError, match="give one or more of omega, mass, drawbar, gravity"):
+        condition_cube(wheel, base, solver, {"width": [0.1]})

@@ -10,8 +10,9 @@ them into a cube.
 
 from __future__ import annotations
 
+import itertools
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
@@ -215,6 +216,61 @@ def transient_bias(cube: xr.Dataset, threshold: float) -> xr.DataArray:
         "flag_meanings": "consistent transient_biased",
     }
     return flag
+
+
+#: Conditions a cube of one wheel may sweep (:func:`condition_cube`): name -> (units, long_name).
+CONDITION_DIMENSIONS = {
+    "omega": ("rad s-1", "rotation rate (clockwise)"),
+    "mass": ("kg", "wheel mass"),
+    "drawbar": ("N", "drawbar force opposing +x"),
+    "gravity": ("m s-2", "gravitational acceleration"),
+}
+
+
+def condition_cube(
+    geometry, conditions: Conditions, solver: SolverSettings, grids: dict, threads: int = 1, progress: bool = False
+) -> xr.Dataset:
+    """One wheel, any design, over a grid of conditions: ``grids`` maps names of :data:`CONDITION_DIMENSIONS` to
+    1-D arrays (SI; their Cartesian product in C order, one batched :func:`sweep`), the rest from ``conditions``.
+
+    A Dataset with one dimension per grid, in ``grids`` order; every sweep field with units and long names (the
+    statuses as CF flags); the other conditions as scalar coordinates; the design's parameters, the solver and the
+    medium in the attributes.  Each grid value is checked (``Conditions.validate``) before anything runs.
+    """
+    unknown = [n for n in grids if n not in CONDITION_DIMENSIONS]
+    if unknown or not grids:
+        raise ValueError(f"grids: {unknown or 'none'}: give one or more of {', '.join(CONDITION_DIMENSIONS)}")
+    names = list(grids)
+    axes = [np.asarray(grids[n], dtype=np.float64).ravel() for n in names]
+    for name, axis in zip(names, axes):
+        if axis.size == 0:
+            raise ValueError(f"grids[{name!r}]: no values")
+        for value in axis:
+            replace(conditions, **{name: float(value)}).validate()  # names the field, its value and its range
+    points = itertools.product(*axes)
+    conds = [replace(conditions, **{n: float(v) for n, v in zip(names, p)}) for p in points]
+    flat = sweep(geometry, conds, solver, threads=threads, progress=progress, as_dataset=True)
+    shape = tuple(a.size for a in axes)
+    data = {k: (names, v.values.reshape(shape), v.attrs) for k, v in flat.data_vars.items()}
+    coords = {}
+    for name, axis in zip(names, axes):
+        units, long_name = CONDITION_DIMENSIONS[name]
+        coords[name] = (name, axis, {"units": units, "long_name": long_name})
+    for name, (units, long_name) in CONDITION_DIMENSIONS.items():
+        if name not in grids:
+            coords[name] = ((), float(getattr(conditions, name)), {"units": units, "long_name": long_name})
+    coords["tread_width"] = ((), float(conditions.width), {"units": "m", "long_name": "tread width D"})
+    cube = xr.Dataset(data, coords=coords)
+    cube.attrs.update(
+        title=f"RFT sweep of one {geometry.design} wheel over {', '.join(names)}",
+        design=geometry.design,
+        design_parameters_json=json.dumps(geometry.parameters, sort_keys=True, default=float),
+        averaging=solver.averaging,
+        solver_json=json.dumps(solver_record(solver), sort_keys=True),
+        medium=conditions.medium.name,
+        medium_json=medium_json(conditions.medium),
+    )
+    return cube
 
 
 def design_geometry(design: str, parameters: dict):
