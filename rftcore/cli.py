@@ -1203,6 +1203,7 @@ def _add_optimise_parser(sub):
     o.add_argument("--slip-bounds", type=_slip_pair, default=None, metavar="LOW:HIGH", help="constraint on the slip")
     o.add_argument("--drawbar-slip", type=float, default=0.2, help="slip of --objective drawbar_pull (default 0.2)")
     o.add_argument("--threads", type=int, default=1, help="threads per batch of simulations (default 1)")
+    o.add_argument("--quiet", action="store_true", help="no simulation counter on stderr")
     o.add_argument(
         "--bands",
         action="store_true",
@@ -1352,7 +1353,12 @@ def _optimise(sub, args) -> int:
     problem = _optimise_problem(sub, args)
     if args.pareto is not None:
         front = dopt.pareto_front(
-            problem, (args.objective, args.pareto), args.population, args.generations, seed=args.seed
+            problem,
+            (args.objective, args.pareto),
+            args.population,
+            args.generations,
+            seed=args.seed,
+            progress=not args.quiet,
         )
         rows = [{k: _json_value(front[k].values[i]) for k in front.data_vars} for i in range(front.sizes["front"])]
         doc = {"front": rows, **{k: _json_value(v) for k, v in front.attrs.items()}}
@@ -1361,7 +1367,7 @@ def _optimise(sub, args) -> int:
         k = len(problem.names)
         budget = args.budget or (20 if k == 1 else int(np.prod(dopt.default_initial_grid(k))) + 39)
         try:
-            found = dopt.optimise(problem, args.objective, budget)
+            found = dopt.optimise(problem, args.objective, budget, progress=not args.quiet)
         except ValueError as exc:
             sub.error(f"--budget: {exc}")
         doc = {
@@ -1373,7 +1379,7 @@ def _optimise(sub, args) -> int:
         }
         ok = found.x is not None
         if args.bands:
-            bands = optimum_bands(problem, args.objective, budget)
+            bands = optimum_bands(problem, args.objective, budget, progress=not args.quiet)
             doc["bands"] = {k: {f: _json_value(v) for f, v in b.items()} for k, b in bands["bands"].items()}
             doc["nodes"] = [{k: _json_value(v) if k != "x" else v for k, v in n.items()} for n in bands["nodes"]]
     if args.json:

@@ -265,6 +265,12 @@ def test_cli_optimise_grousered_matches_the_api(capsys):
     found = optimise(grouser_problem(), "cost_of_transport", 20)
     doc = json.loads(out)
     assert code == 0 and doc["x"] == found.x and doc["value"] == found.value
+    # a counter of the simulations on stderr (stdout stays the JSON), silenced by --quiet
+    args = ("optimise", "grousered", *flags, "--bounds", "grouser_height=0.002:0.03", "--budget", "9")
+    run_args = ("--omega", "2", "--mass", "5", "--tread-width", "0.05", "--json")
+    code, out, err = run_cli(capsys, *args, *run_args)
+    assert code == 0 and err.endswith("\rrftcore: 9 simulations\n") and json.loads(out)["n_evaluations"] == 9
+    assert run_cli(capsys, *args, *run_args, "--quiet")[2] == ""
     run = ("--omega", "2", "--mass", "5", "--tread-width", "0.05")
     bounds = ("--bounds", "grouser_height=0.002:0.03")
     code, _, err = run_cli(capsys, "optimise", "grousered", *flags, *bounds, "--pareto", "power", "--bands", *run)

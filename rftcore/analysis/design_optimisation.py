@@ -18,6 +18,7 @@ infeasible: it never wins and never raises.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -203,8 +204,9 @@ def spec_problem(spec: SweepSpec, bounds: dict, **values) -> DesignProblem:
 class Evaluator:
     """Evaluates designs of a problem in batches, counting simulations; ``history`` keeps every one."""
 
-    def __init__(self, problem: DesignProblem, objectives=("v",)):
+    def __init__(self, problem: DesignProblem, objectives=("v",), progress: bool = False):
         self.problem = problem.validate()
+        self.progress = progress  # a counter of the simulations on stderr, one line kept rewritten
         for o in objectives:
             if o not in OBJECTIVES:
                 raise ValueError(f"objective = {o!r}: must be one of {', '.join(OBJECTIVES)}")
@@ -228,7 +230,14 @@ class Evaluator:
                 row["evaluation"] = len(self.history)
                 self._seen[key] = row
                 self.history.append(row)
+            if self.progress:  # the count only grows: each rewrite covers the last
+                print(f"\rrftcore: {self.n_evaluations} simulations", end="", file=sys.stderr, flush=True)
         return [self._seen[k] for k in keys]
+
+    def done(self):
+        """End the progress line (with ``progress``)."""
+        if self.progress and self.history:
+            print(file=sys.stderr, flush=True)
 
     def _simulate(self, keys) -> list[dict]:
         p, c = self.problem, self.problem.conditions
@@ -329,11 +338,18 @@ class _BudgetSpent(Exception):
 
 
 def optimise(
-    problem: DesignProblem, objective: str = "v", budget: int = 20, initial_grid=None, xatol: float = 1e-5
+    problem: DesignProblem,
+    objective: str = "v",
+    budget: int = 20,
+    initial_grid=None,
+    xatol: float = 1e-5,
+    progress: bool = False,
 ) -> Optimum:
-    """The best design for one objective in at most ``budget`` simulations (see the module docstring)."""
-    evaluator = Evaluator(problem, (objective,))
+    """The best design for one objective in at most ``budget`` simulations (see the module docstring); ``progress``
+    counts the simulations on stderr."""
+    evaluator = Evaluator(problem, (objective,), progress)
     _search(evaluator, objective, budget, initial_grid, xatol)
+    evaluator.done()
     return _optimum(evaluator, objective)
 
 
@@ -462,8 +478,9 @@ def pareto_front(
     anchor_budget: int = 20,
     polish_steps=(0.005, 0.001),
     polish_rounds: int = 5,
+    progress: bool = False,
 ) -> xr.Dataset:
-    """The Pareto front of two objectives by pymoo's NSGA-II (seeded), refined.
+    """The Pareto front of two objectives by pymoo's NSGA-II (seeded), refined (``progress``: a counter on stderr).
 
     Its two ends are refined by :func:`optimise`'s search (``anchor_budget`` simulations each; 0: none); then
     each front point's neighbours a step away along each variable are simulated and a neighbour that dominates
@@ -479,7 +496,7 @@ def pareto_front(
         raise ValueError(f"objectives = {objectives!r}: must be two different objectives")
     if not (isinstance(population, int) and population >= 4 and isinstance(generations, int) and generations >= 1):
         raise ValueError(f"population = {population!r}, generations = {generations!r}: must be integers >= 4, >= 1")
-    evaluator = Evaluator(problem, objectives)
+    evaluator = Evaluator(problem, objectives, progress)
     low, high = problem.low, problem.high
 
     class _Problem(Problem):
@@ -512,6 +529,7 @@ def pareto_front(
         for _ in range(polish_rounds):
             if not _polish(evaluator, front, objectives, size * (high - low)):
                 break
+    evaluator.done()
     F = np.column_stack([evaluator.scores(front, o) for o in objectives]) if front else np.zeros((0, 2))
     front = list({r["evaluation"]: r for r, keep in zip(front, non_dominated(F)) if keep}.values())
     first = OBJECTIVES[objectives[0]][0]

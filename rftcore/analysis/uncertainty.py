@@ -99,7 +99,11 @@ def table_2_4_bands(
 
 
 def optimum_bands(
-    problem: DesignProblem, objective: str = "v", budget: int = 20, probabilities=DEFAULT_PROBABILITIES
+    problem: DesignProblem,
+    objective: str = "v",
+    budget: int = 20,
+    probabilities=DEFAULT_PROBABILITIES,
+    progress: bool = False,
 ) -> dict:
     """A design optimum and how sure it is: :func:`optimise` at the zeta of each chi node (eq. 1.5; the problem's
     medium scaled by :func:`zeta_factors`), and :func:`band` of each variable and of the objective over the nodes.
@@ -112,7 +116,7 @@ def optimum_bands(
     sand = problem.conditions.medium
     for chi, factor in zip(chi_nodes(probabilities), zeta_factors(probabilities)):
         conditions = replace(problem.conditions, medium=sand.with_zeta_hat(sand.zeta_hat * factor))
-        found = optimise(replace(problem, conditions=conditions), objective, budget)
+        found = optimise(replace(problem, conditions=conditions), objective, budget, progress=progress)
         x = found.x or {n: math.nan for n in problem.names}
         rows.append(
             {"chi": chi, "zeta_factor": factor, "x": x, "value": found.value, "n_evaluations": found.n_evaluations}
