@@ -274,21 +274,13 @@ def _medium(sub, args):
 
 
 def _value_grid(text):
-    """A number, a list a,b,c or START:STOP:STEP (stop included) -> the values (``rft sweep``'s condition grids)."""
+    """A number, a list a,b,c or START:STOP:STEP (:func:`_range_values`) -> the values (``rft sweep``'s grids)."""
+    if ":" in text:
+        return _range_values(text)
     try:
-        if ":" in text:
-            start, stop, step = (float(p) for p in text.split(":"))
-            if not (all(math.isfinite(x) for x in (start, stop, step)) and step != 0.0):
-                raise ValueError
-            n = math.floor((stop - start) / step + 1e-9) + 1
-            if not 1 <= n <= 100_000:
-                raise ValueError
-            return [round(start + i * step, 12) for i in range(n)]
         return [float(p) for p in text.split(",")]
     except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: expected a number, a list a,b,c or START:STOP:STEP (finite, non-zero step, stop included)"
-        ) from None
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a number, a list a,b,c or START:STOP:STEP") from None
 
 
 def _add_condition_and_solver_arguments(sim, grids: bool = False):
@@ -378,8 +370,8 @@ def _add_condition_and_solver_arguments(sim, grids: bool = False):
 DEFAULT_SLIPS = "0:0.9:0.05"
 
 
-def _slip_grid(text):
-    """START:STOP:STEP -> the slips from START to STOP (included) by STEP."""
+def _range_values(text):
+    """START:STOP:STEP -> the values from START to STOP (included) by STEP (``--slips``, ``rft sweep``'s grids)."""
     try:
         start, stop, step = (float(p) for p in text.split(":"))
     except ValueError:
@@ -595,7 +587,7 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--vz", type=float, default=0.0, help="vertical axle velocity, m/s (quasi-static; default 0)")
     sc.add_argument(
         "--slips",
-        type=_slip_grid,
+        type=_range_values,
         default=DEFAULT_SLIPS,
         metavar="START:STOP:STEP",
         help=f"slip grid, stop included (default {DEFAULT_SLIPS}: driving slips; negative slips brake)",

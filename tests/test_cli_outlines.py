@@ -190,7 +190,7 @@ def test_sweep_writes_the_cube_of_a_users_wheel(tmp_path, capsys):
     assert "step_budget 2" in capsys.readouterr().out and np.isnan(xr.load_dataset(starved)["v_avg"]).all()
     for extra, message in (
         (["--mass", "2,-1", "--omega", "1"], "--mass: mass = -1.0 kg"),
-        (["--mass", "2", "--omega", "1:3:0"], "--omega: '1:3:0': expected a number, a list a,b,c or START:STOP:STEP"),
+        (["--mass", "2", "--omega", "1:3:0"], "--omega: '1:3:0': STEP must be non-zero"),
         (["--mass", "2", "--omega", "1", "--output", str(tmp_path / "rim.txt")], "--output: path"),
     ):
         output = [] if "--output" in extra else ["--output", str(tmp_path / "x.nc")]

@@ -166,7 +166,8 @@ class DesignProblem:
         return p
 
     def geometry(self, x):
-        """The wheel at the variables ``x``; a polar formula that gives no wheel there raises ValueError."""
+        """The wheel at the variables ``x``; ValueError where the design gives no wheel there (a polar formula with
+        r <= 0 at some angle, grousers wider than their pitch): :class:`Evaluator` makes such a design infeasible."""
         p = self.parameters(x)
         if self.design == "grousered":
             return grousered(
