@@ -840,10 +840,32 @@ def _simulate(sub, args) -> int:
         except OSError as exc:  # after the checks, e.g. a full disk: the result is still printed
             failed = f"{sub.prog}: error: --trajectory: could not write {args.trajectory!r}: {exc}"
     _print_result(result, args.json)
+    hint = _periods_hint(geometry, conditions, solver, result)
+    if hint:
+        print(f"{sub.prog}: note: {hint}", file=sys.stderr)
     if failed:
         print(failed, file=sys.stderr)
         return 1
     return 0 if result.status == 0 else 1
+
+
+def _periods_hint(geometry, conditions, solver, result) -> str | None:
+    """Where the settled check failed over windows of --periods crossings that are not a whole number of the wheel's
+    periods (several crossings per period: lobes that are not exact copies), the --periods that would be."""
+    if result.status != Status.NO_STEADY_STATE or not result.n_markers:
+        return None
+    if geometry.symmetry == 0 or not math.isfinite(result.t_reached) or result.t_reached <= 0.0:
+        return None
+    period = 2.0 * math.pi / (conditions.omega * (geometry.symmetry or 1))  # the wheel repeats itself after this
+    per_period = max(1, round(result.n_markers * period / result.t_reached))
+    if solver.periods % per_period == 0:
+        return None
+    periods = per_period * math.ceil(solver.periods / per_period)
+    return (
+        f"no steady state over windows of --periods {solver.periods} crossings, but the wheel repeats itself only "
+        f"every {per_period} crossings (about {result.n_markers} in {result.t_reached:.3g} s, one period "
+        f"{period:.3g} s): windows that are not whole periods disagree; try --periods {periods}"
+    )
 
 
 def _simulate3d(sub, args) -> int:
