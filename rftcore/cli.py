@@ -840,7 +840,7 @@ def _simulate(sub, args) -> int:
         except OSError as exc:  # after the checks, e.g. a full disk: the result is still printed
             failed = f"{sub.prog}: error: --trajectory: could not write {args.trajectory!r}: {exc}"
     _print_result(result, args.json)
-    hint = _periods_hint(geometry, conditions, solver, result)
+    hint = _periods_hint(geometry, solver, conditions.omega, result.status, result.n_markers, result.t_reached)
     if hint:
         print(f"{sub.prog}: note: {hint}", file=sys.stderr)
     if failed:
@@ -849,22 +849,22 @@ def _simulate(sub, args) -> int:
     return 0 if result.status == 0 else 1
 
 
-def _periods_hint(geometry, conditions, solver, result) -> str | None:
+def _periods_hint(geometry, solver, omega, status, n_markers, t_reached) -> str | None:
     """Where the settled check failed over windows of --periods crossings that are not a whole number of the wheel's
     periods (several crossings per period: lobes that are not exact copies), the --periods that would be."""
-    if result.status != Status.NO_STEADY_STATE or not result.n_markers:
+    if status != Status.NO_STEADY_STATE or not n_markers or geometry.symmetry == 0:
         return None
-    if geometry.symmetry == 0 or not math.isfinite(result.t_reached) or result.t_reached <= 0.0:
+    if not (math.isfinite(t_reached) and t_reached > 0.0):
         return None
-    period = 2.0 * math.pi / (conditions.omega * (geometry.symmetry or 1))  # the wheel repeats itself after this
-    per_period = max(1, round(result.n_markers * period / result.t_reached))
+    period = 2.0 * math.pi / (omega * (geometry.symmetry or 1))  # the wheel repeats itself after this
+    per_period = max(1, round(n_markers * period / t_reached))
     if solver.periods % per_period == 0:
         return None
     periods = per_period * math.ceil(solver.periods / per_period)
     return (
         f"no steady state over windows of --periods {solver.periods} crossings, but the wheel repeats itself only "
-        f"every {per_period} crossings (about {result.n_markers} in {result.t_reached:.3g} s, one period "
-        f"{period:.3g} s): windows that are not whole periods disagree; try --periods {periods}"
+        f"every {per_period} crossings (about {n_markers} in {t_reached:.3g} s, one period {period:.3g} s): "
+        f"windows that are not whole periods disagree; try --periods {periods}"
     )
 
 
@@ -1510,6 +1510,22 @@ def _sweep(sub, args) -> int:
     codes = cube["status"].values
     dims = ", ".join(f"{d} {n}" for d, n in cube.sizes.items())
     print(f"wrote {args.output}: {dims}; {status_summary(codes)}")
+    for index in zip(*np.nonzero(codes == Status.NO_STEADY_STATE)):  # the first failed point that a window explains
+        point = cube.isel(dict(zip(cube["status"].dims, index)))
+        hint = _periods_hint(
+            geometry,
+            solver,
+            float(point["omega"]),
+            Status.NO_STEADY_STATE,
+            int(point["n_markers"]),
+            float(point["t_reached"]),
+        )
+        if hint:
+            print(
+                f"{sub.prog}: note: {', '.join(f'{d} {float(point[d]):g}' for d in cube['status'].dims)}: {hint}",
+                file=sys.stderr,
+            )
+            break
     return 0 if bool(np.all(codes == Status.OK)) else 1
 
 

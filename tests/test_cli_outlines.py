@@ -212,3 +212,5 @@ def test_no_steady_state_over_windows_that_are_not_whole_periods_names_the_perio
     assert "no steady state over windows of --periods 4 crossings" in err and err.rstrip().endswith("--periods 6")
     assert main([*argv, "--periods", "6"]) == 0  # the hint's window: whole turns, and the run settles
     assert "note" not in capsys.readouterr().err
+    sweep = ["sweep", *argv[1:-2], "--output", str(tmp_path / "rim.nc"), "--quiet"]  # rft sweep says it too
+    assert main(sweep) == 1 and capsys.readouterr().err.rstrip().endswith("try --periods 6")
