@@ -30,6 +30,7 @@ STUDY_TARGET_FILES = [
     *rules.uncertainty.output,
     *rules.media.output,
     *rules.rate_effects.output,
+    *rules.wheel_sweeps.output,
 ]
 
 

@@ -212,3 +212,7 @@ uncertainty:             # bands from chi = 1.26 +- 0.14, eq. 1.5 (docs/design.m
   tight_atol: 1.0e-10
   tight_turns: 4.0
   chapter_3_wheels: [four_spoke_small, four_spoke_large]
+
+wheel_sweeps:            # your own wheels over the conditions, as rft sweep writes them (docs/outlines.md)
+  sweeps:
+    - {name: grousered_rim, wheel: {design: outline, file: data/wheels/grousered_rim.csv}, tread_width: 0.1, omega: [1.0, 2.0, 3.0, 4.0], mass: [5.0, 10.0, 20.0]}

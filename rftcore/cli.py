@@ -32,7 +32,7 @@ from rftcore.analysis.uncertainty import optimum_bands
 from rftcore.api import interaction
 from rftcore.api import rft3d as rft3d_api
 from rftcore.api.cubes import condition_cube
-from rftcore.api.settings import Conditions, SolverSettings
+from rftcore.api.settings import SOLID_CONTACT_SMOOTHING, Conditions, SolverSettings
 from rftcore.api.simulation import simulate
 from rftcore.model import geometry as geo
 from rftcore.model import outlines
@@ -48,9 +48,6 @@ from rftcore.output.netcdf import provenance, write_netcdf
 from rftcore.studies import animations
 
 SOLID = ("superball", "cylinder")
-#: The CLI's contact smoothing for the solid designs, m/s: the regularised contact rule of the superball study
-#: (config ``superball.contact_smoothing``).  ``--contact-smoothing 0`` is the thesis' step rule.
-SOLID_CONTACT_SMOOTHING = 1e-4
 #: Design flags (by dest) and the designs they apply to; given for another design, they are refused.
 DESIGN_FLAGS = {
     "bend_angle_deg": ("four-spoke",),

@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import tomllib
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -80,6 +81,17 @@ TINY = {
     },
     "media": {"media": ["generic", "poppy_lp"], "bend_angle_deg": [150, 230], "omega": [5.0], "segments_per_bar": 9},
     "rate_effects": {"omega_ratio": [0.2, 1.0], "segments_per_bar": 6},
+    "wheel_sweeps": {
+        "sweeps": [
+            {
+                "name": "lobes",
+                "wheel": {"design": "polar", "r": "0.1*(1 + 0.1*cos(6*phi))", "n_segments": 48},
+                "tread_width": 0.05,
+                "omega": [2.0, 3.0],
+                "mass": 3.0,
+            }
+        ]
+    },
 }
 
 
@@ -165,6 +177,25 @@ def test_cubes_have_dimensions_attributes_and_finite_ok_values(tiny_run, study, 
         for name in ("v_avg", "power_avg", "slip", "n_markers"):
             assert np.isfinite(cube[name].values[ok]).all()
         assert np.isnan(cube["v_avg"].values[~ok]).all()
+
+
+def test_wheel_sweeps_writes_your_wheels_cube(tiny_run):
+    from rftcore.api.cubes import condition_cube
+    from rftcore.api.settings import Conditions, solver_from_config
+    from rftcore.model.outlines import polar
+
+    config = validate_config(dict(TINY), ROOT / "workflow/schemas/config.schema.yaml")
+    cube = xr.load_dataset(tiny_run / "results/wheel_sweeps/lobes.nc")
+    assert cube["v_avg"].dims == ("omega",) and float(cube["mass"]) == 3.0  # one dimension per swept condition
+    assert cube.attrs["Conventions"] == "CF-1.10" and "config_json" in cube.attrs
+    wheel = polar("0.1*(1 + 0.1*cos(6*phi))", 48)
+    solver = replace(solver_from_config(config["solver"]), contact_smoothing=1e-4)  # a solid wheel's default ramp
+    base = Conditions(omega=2.0, mass=3.0, width=0.05, gravity=config["gravity"])
+    want = condition_cube(wheel, base, solver, {"omega": [2.0, 3.0]})
+    for name in ("v_avg", "power_avg", "status", "thesis_v_avg"):
+        np.testing.assert_array_equal(cube[name].values, want[name].values, err_msg=name)
+    summary = (tiny_run / "results/wheel_sweeps/summary.csv").read_text().splitlines()
+    assert summary[1].startswith("lobes,polar,omega 2,2,")
 
 
 def test_rerun_with_no_change_runs_nothing(tiny_run):
@@ -290,6 +321,7 @@ def test_full_default_dag_dry_run(tmp_path):
         "optimise",
         "design_map",
         "uncertainty",
+        "wheel_sweeps",
     ):
         assert rule in text
 

@@ -15,6 +15,9 @@ from rftcore.model.validation import check_finite
 
 #: Averaging mode name -> the kernels' mode code.
 AVERAGING_MODES = {"thesis": MODE_THESIS, "exact": MODE_EXACT}
+#: Contact smoothing for a solid wheel where none is given, m/s: the regularised contact rule of the superball study
+#: (config ``superball.contact_smoothing``); 0 is the thesis' step rule (``rft`` and the ``wheel_sweeps`` target).
+SOLID_CONTACT_SMOOTHING = 1e-4
 
 
 @dataclass(frozen=True)

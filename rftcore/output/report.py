@@ -279,6 +279,19 @@ def sections(config: dict) -> list[tuple]:
                 [("rate_effects.md", "Both models per design and omega / omega_0, and where they part.")],
             )
         )
+    ws = c.get("wheel_sweeps", {})
+    if ws:
+        out.append(
+            (
+                "wheel_sweeps",
+                "Your own wheels over the conditions (beyond the thesis)",
+                "Each wheel of `wheel_sweeps.sweeps` (an outline file, a formula or a grousered rim) over its grids of "
+                "omega and mass, with the run's medium, gravity and solver; the cubes are `rft sweep`'s. See "
+                "`docs/outlines.md`.",
+                [(s["name"], f"{s['name']}: v and P against the first swept condition.") for s in ws["sweeps"]],
+                [("summary.md", "Points, statuses and the ranges of v and P per wheel.")],
+            )
+        )
     out.extend(_design_sections(c))
     return out
 

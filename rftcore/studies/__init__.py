@@ -44,6 +44,7 @@ STUDIES = (
     "uncertainty",
     "media",
     "rate_effects",
+    "wheel_sweeps",
     "report",
     "archive",
 )

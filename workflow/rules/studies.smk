@@ -341,3 +341,25 @@ rule rate_effects:
         "results/logs/rate_effects.log",
     run:
         run_study("rate_effects", input, output, threads, log)
+
+
+rule wheel_sweeps:
+    """Your own wheels (outline files, formulas, grousers) over grids of omega and mass, as rft sweep's cubes."""
+    input:
+        rules.warm_numba_cache.output,
+    output:
+        study_outputs("wheel_sweeps"),
+    params:
+        section=lambda w: section_params("wheel_sweeps"),
+        solver=lambda w: section_params("solver"),
+        medium=MEDIUM,
+        gravity=config["gravity"],
+        version=ENGINE_VERSION,
+        git=GIT_REVISION,
+    threads: workflow.cores
+    benchmark:
+        "results/benchmarks/wheel_sweeps.tsv",
+    log:
+        "results/logs/wheel_sweeps.log",
+    run:
+        run_study("wheel_sweeps", input, output, threads, log)

@@ -1224,4 +1224,38 @@ properties:
         exclusiveMinimum: 0
         description: RFT and DRFT part where |v_drft / v_rft - 1| exceeds this (or a point fails)
         default: 0.05
+  wheel_sweeps:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      Your own wheels over the conditions (not a thesis study; docs/outlines.md): each entry a cube as rft sweep
+      writes it (rftcore.api.cubes.condition_cube), with the config's medium, gravity and solver.
+    properties:
+      sweeps:
+        type: array
+        minItems: 1
+        description: the wheels, each a name (file names), its design (any wheel_design), tread width and grids.
+        default:
+          - {name: grousered_rim, wheel: {design: outline, file: data/wheels/grousered_rim.csv}, tread_width: 0.1, omega: [1.0, 2.0, 3.0, 4.0], mass: [5.0, 10.0, 20.0]}
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, wheel, tread_width, omega, mass]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_]+$", description: the file names' stem}
+            wheel: {$ref: "#/$defs/wheel_design"}
+            tread_width: {$ref: "#/$defs/positive_number", description: tread width D into the plane, m}
+            omega: {$ref: "#/$defs/positive_value_or_grid", description: rotation rate(s), rad/s}
+            mass: {$ref: "#/$defs/positive_value_or_grid", description: wheel mass(es), kg}
+            drawbar:
+              description: drawbar force(s) opposing +x, N (default 0)
+              type: [number, array]
+              minItems: 1
+              items: {type: number}
+              default: 0.0
+            contact_smoothing:
+              type: number
+              minimum: 0
+              description: contact ramp, m/s (default 1e-4 for a solid wheel, as rft simulate; 0 the thesis' step)
 required: []
