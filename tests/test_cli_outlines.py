@@ -198,14 +198,19 @@ def test_sweep_writes_the_cube_of_a_users_wheel(tmp_path, capsys):
         assert not (tmp_path / "x.nc").exists()
 
 
-def test_no_steady_state_over_windows_that_are_not_whole_periods_names_the_periods(tmp_path, capsys):
-    # six lobes, one of them 30% deeper: the wheel repeats itself once a turn, every 6 crossings, not every 4
+def uneven_six_lobed_rim(path: Path) -> Path:
+    """A closed outline CSV of six lobes, one of them 30% deeper: the wheel repeats itself once a turn (symmetry 1),
+    every 6 crossings, not every 4."""
     phi = 2 * math.pi * np.arange(120) / 120
     radius = 0.1 + 0.015 * np.cos(6 * phi) * np.where(phi < math.pi / 3, 1.3, 1.0)
     points = np.column_stack([radius * np.cos(phi), radius * np.sin(phi)])
-    rows = "".join(f"{x:.17g},{z:.17g}\n" for x, z in np.vstack([points, points[:1]]))
-    (tmp_path / "rim.csv").write_text("x,z\n" + rows)
-    argv = ["simulate", "outline", "--file", str(tmp_path / "rim.csv"), "--tread-width", "0.05", "--mass", "3"]
+    path.write_text("x,z\n" + "".join(f"{x:.17g},{z:.17g}\n" for x, z in np.vstack([points, points[:1]])))
+    return path
+
+
+def test_no_steady_state_over_windows_that_are_not_whole_periods_names_the_periods(tmp_path, capsys):
+    rim = uneven_six_lobed_rim(tmp_path / "rim.csv")
+    argv = ["simulate", "outline", "--file", str(rim), "--tread-width", "0.05", "--mass", "3"]
     argv += ["--omega", "2", "--gravity", "3.71", "--averaging", "exact"]
     assert main(argv) == 1
     err = capsys.readouterr().err

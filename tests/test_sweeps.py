@@ -181,3 +181,21 @@ def test_condition_cube_of_any_wheel_is_its_points_simulated(tmp_path):
         condition_cube(wheel, base, solver, {"mass": [2.0, -1.0]})
     with pytest.raises(ValueError, match="give one or more of omega, mass, drawbar, gravity"):
         condition_cube(wheel, base, solver, {"width": [0.1]})
+
+
+def test_a_wheel_sweep_entry_sets_its_own_window(tmp_path):
+    from test_cli_outlines import uneven_six_lobed_rim
+
+    from rftcore.studies import wheel_sweeps
+
+    rim = uneven_six_lobed_rim(tmp_path / "rim.csv")  # repeats itself every 6 crossings, not every 4
+    entry = {"name": "rim", "wheel": {"design": "outline", "file": str(rim)}, "tread_width": 0.05}
+    entry |= {"omega": 2.0, "mass": 3.0}
+    statuses = {}
+    for periods in (None, 6):
+        e = entry if periods is None else {**entry, "periods": periods}
+        config = validate_config({"gravity": 3.71, "wheel_sweeps": {"sweeps": [e]}}, SCHEMA)
+        cube = wheel_sweeps.sweep_cube(config["wheel_sweeps"]["sweeps"][0], config)
+        statuses[periods] = Status(int(cube["status"].values[0]))
+        assert json.loads(cube.attrs["solver_json"])["periods"] == (periods or 4)
+    assert statuses == {None: Status.NO_STEADY_STATE, 6: Status.OK}

@@ -47,7 +47,8 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
     geometry = outlines.design_geometry(entry["wheel"], where)
     solver = solver_from_config(config["solver"])
     smoothing = entry.get("contact_smoothing", SOLID_CONTACT_SMOOTHING if geometry.solid else 0.0)
-    solver = replace(solver, contact_smoothing=float(smoothing)).validate()
+    periods = int(entry.get("periods", solver.periods))  # a whole period of the wheel (docs/outlines.md)
+    solver = replace(solver, contact_smoothing=float(smoothing), periods=periods).validate()
     grids = {"omega": grid(entry["omega"]), "mass": grid(entry["mass"]), "drawbar": grid(entry.get("drawbar", 0.0))}
     base = Conditions(
         omega=float(grids["omega"][0]),

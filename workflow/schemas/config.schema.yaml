@@ -1258,4 +1258,10 @@ properties:
               type: number
               minimum: 0
               description: contact ramp, m/s (default 1e-4 for a solid wheel, as rft simulate; 0 the thesis' step)
+            periods:
+              type: integer
+              minimum: 1
+              description: >-
+                crossings per settled window (default solver.periods): a whole period of the wheel, e.g. 6 for six
+                lobes that are not exact copies (docs/outlines.md)
 required: []
