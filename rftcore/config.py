@@ -248,6 +248,10 @@ def _step_grid_bounds(config: dict, schema: dict, root: dict, path, problems):
             _step_grid_bounds(value, sub, root, path + [name], problems)
 
 
+#: Lists of named entries, whose names become file names (unique within the list).
+NAMED_ENTRIES = {"slip_curves": ("designs",), "convergence": ("wheels",), "wheel_sweeps": ("sweeps",)}
+
+
 def _semantic_problems(config: dict, schema: dict) -> list[str]:
     problems: list[str] = []
     _non_finite(config, [], problems, schema)
@@ -277,6 +281,11 @@ def _semantic_problems(config: dict, schema: dict) -> list[str]:
                 )
         if section == "convergence":
             problems += _convergence_problems(body, config, schema)
+        for key in NAMED_ENTRIES.get(section, ()):
+            names = [e.get("name") for e in body.get(key, []) if isinstance(e, dict)]
+            repeated = sorted({n for n in names if names.count(n) > 1})
+            if repeated:
+                problems.append(f"{section}.{key}: names {repeated} repeat: each entry's name is its files' stem")
     return problems
 
 

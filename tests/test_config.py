@@ -78,6 +78,16 @@ def test_matlab_style_grid_includes_stop_only_when_it_lands():
         ),
         (lambda c: c["length_study"].update(length=[]), "length_study.length = []", "at least 1"),
         (lambda c: c["solver"].update(crossings=[6, 3]), "solver.crossings = [6, 3]", "U < V"),
+        (
+            lambda c: c["wheel_sweeps"]["sweeps"].append(dict(c["wheel_sweeps"]["sweeps"][0])),
+            "wheel_sweeps.sweeps: names ['grousered_rim'] repeat",
+            "files' stem",
+        ),
+        (
+            lambda c: c["slip_curves"]["designs"].append(dict(c["slip_curves"]["designs"][0])),
+            "slip_curves.designs: names ['cylinder'] repeat",
+            "files' stem",
+        ),
         (lambda c: c["superball"].update(n_segments=202), "superball.n_segments = 202", "multiple of 4"),
         (lambda c: c["solver"].update(averaging="mean"), "solver.averaging = 'mean'", "one of ['thesis', 'exact']"),
     ],
