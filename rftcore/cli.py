@@ -1,7 +1,7 @@
 """Command line: ``rft simulate DESIGN [flags]`` (SI units; ``*-deg`` flags for angles),
 ``rft animate DESIGN [flags] --output FILE.gif``, ``rft forces DESIGN [flags] --sinkage H (--slip S | --vx V)
---omega W``, ``rft slip-curve DESIGN [flags] --mass M --slips START:STOP:STEP [--dynamic]``,
-``rft optimise DESIGN --bounds NAME=LOW:HIGH [--objective O] [--pareto O2] [conditions] [--json]``,
+--omega W``, ``rft slip-curve DESIGN [flags] --mass M [--slips START:STOP:STEP] [--dynamic | --model rft3d]``,
+``rft optimise DESIGN --bounds NAME=LOW:HIGH [--objective O] [--pareto O2 | --bands] [conditions] [--json]``,
 ``rft sweep DESIGN [flags] --omega GRID --mass GRID [--drawbar GRID] [--gravity GRID] --output FILE.nc``,
 ``rft verify-archive FILE``, ``rft open-archive FILE``.  DESIGN is a built-in design or the user's own:
 ``outline --file F.csv|.npy|.svg|.stl [--scale S]``, ``polar --r EXPR`` or ``grousered`` (docs/outlines.md).
