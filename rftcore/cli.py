@@ -270,6 +270,11 @@ def _medium(sub, args):
         sub.error(f"--zeta-hat: {exc}")
 
 
+#: A grid such as -0.5:0.9:0.05 or -1,0,1 is a value, not a flag (argparse's own test knows only plain negative
+#: numbers; --slips=-0.5:0.9:0.05 works either way): the matcher of the parsers that take grids.
+NEGATIVE_VALUE = re.compile(r"^-\d+$|^-\d*\.\d+$|^-[\d.]+(?:[eE][-+]?\d+)?[:,]")
+
+
 def _value_grid(text):
     """A number, a list a,b,c or START:STOP:STEP (:func:`_range_values`) -> the values (``rft sweep``'s grids)."""
     if ":" in text:
@@ -574,9 +579,7 @@ def build_parser() -> argparse.ArgumentParser:
         "there (docs/interaction.md); with --dynamic also free-wheel simulations under those drawbar pulls.",
     )
     _add_interaction_arguments(slc)
-    # A grid such as -0.5:0.9:0.05 is a value, not a flag (argparse's own test knows only plain negative numbers;
-    # --slips=-0.5:0.9:0.05 works either way).
-    slc._negative_number_matcher = re.compile(r"^-\d+$|^-\d*\.\d+$|^-[\d.]+(?:[eE][-+]?\d+)?:")
+    slc._negative_number_matcher = NEGATIVE_VALUE
     sc = slc.add_argument_group("load and slips (SI)")
     sc.add_argument("--mass", type=float, required=True, help="wheel mass m, kg")
     sc.add_argument("--spring-mass", type=float, default=0.0, help="rig spring lift as mass, kg (default 0)")
@@ -610,6 +613,7 @@ def build_parser() -> argparse.ArgumentParser:
         "and long names, failed points NaN with their status. Exits 1 when some point is not ok (the cube is "
         "written).",
     )
+    swp._negative_number_matcher = NEGATIVE_VALUE
     _add_design_arguments(swp)
     _add_condition_and_solver_arguments(swp, grids=True)
     swp.set_defaults(averaging="exact")  # as the workflow's cubes: the settled average, the thesis window beside it

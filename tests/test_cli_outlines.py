@@ -219,3 +219,13 @@ def test_no_steady_state_over_windows_that_are_not_whole_periods_names_the_perio
     assert "note" not in capsys.readouterr().err
     sweep = ["sweep", *argv[1:-2], "--output", str(tmp_path / "rim.nc"), "--quiet"]  # rft sweep says it too
     assert main(sweep) == 1 and capsys.readouterr().err.rstrip().endswith("try --periods 6")
+
+
+def test_sweep_grids_may_start_negative():
+    # "-1,0,1" and "-2:2:2" are values, not flags (argparse alone takes only plain negative numbers)
+    base = ["sweep", "cylinder", "--radius", "0.1", "--tread-width", "0.05", "--mass", "5", "--omega", "2"]
+    base += ["-o", "c.nc"]
+    parser = cli.build_parser()
+    assert parser.parse_args([*base, "--drawbar", "-1,0,1"]).drawbar == [-1.0, 0.0, 1.0]
+    assert parser.parse_args([*base, "--drawbar", "-2:2:2"]).drawbar == [-2.0, 0.0, 2.0]
+    assert parser.parse_args([*base, "--drawbar", "-0.5"]).drawbar == [-0.5]
