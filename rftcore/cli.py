@@ -1380,7 +1380,7 @@ def _optimise(sub, args) -> int:
         ok = bool(rows)
     else:
         k = len(problem.names)
-        budget = args.budget or (20 if k == 1 else int(np.prod(dopt.default_initial_grid(k))) + 39)
+        budget = args.budget or dopt.default_budget(k)
         try:
             found = dopt.optimise(problem, args.objective, budget, progress=not args.quiet)
         except ValueError as exc:

@@ -11,6 +11,7 @@ from test_config import SCHEMA
 from rftcore.analysis.design_optimisation import (
     DesignProblem,
     Evaluator,
+    default_budget,
     dominated_by,
     non_dominated,
     optimise,
@@ -91,6 +92,21 @@ def test_pareto_front_is_not_dominated_by_any_grid_point(objectives):
     np.testing.assert_array_equal(dominated_by(front_f, grid_f, rtol), beyond)
     # and the front spans the trade-off: its fastest point is at least as fast as the grid's fastest
     assert front["v_avg"].max() >= -grid_f[:, 0].min()
+
+
+def test_pareto_front_over_two_variables_refines_its_ends_with_the_default_budget():
+    # two variables: the ends' searches need more than their 7 x 3 initial grid (a budget of 20 could not run)
+    problem = DesignProblem(
+        "four-spoke",
+        {"bend_angle": (90 * DEG, 270 * DEG), "length": (0.2, 0.4)},
+        Conditions(omega=5.0, mass=68.0, width=0.01),
+    )
+    front = pareto_front(problem, ("v", "power"), population=8, generations=2)
+    assert front.sizes["front"] >= 2 and "ends refined by 60 simulations each" in front.attrs["algorithm"]
+    F = np.column_stack([-front["v_avg"].values, front["power_avg"].values])
+    assert non_dominated(F).all()
+    # the fastest end is the single-objective optimum's (or better): the refinement found it
+    assert front["v_avg"].max() >= optimise(problem, "v", default_budget(2)).value - 1e-12
 
 
 def test_non_dominated_against_a_brute_force_twin():

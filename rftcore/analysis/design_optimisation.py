@@ -334,6 +334,12 @@ def default_initial_grid(n_variables: int) -> tuple:
     return (7,) + (3,) * (n_variables - 1)
 
 
+def default_budget(n_variables: int) -> int:
+    """Simulations of a single-objective search where none are given: 20 for one variable (issue 20's must-show),
+    the initial grid and 39 more for several (60 for two)."""
+    return 20 if n_variables == 1 else int(np.prod(default_initial_grid(n_variables))) + 39
+
+
 class _BudgetSpent(Exception):
     pass
 
@@ -476,14 +482,15 @@ def pareto_front(
     population: int = 20,
     generations: int = 10,
     seed: int = 0,
-    anchor_budget: int = 20,
+    anchor_budget: int | None = None,
     polish_steps=(0.005, 0.001),
     polish_rounds: int = 5,
     progress: bool = False,
 ) -> xr.Dataset:
     """The Pareto front of two objectives by pymoo's NSGA-II (seeded), refined (``progress``: a counter on stderr).
 
-    Its two ends are refined by :func:`optimise`'s search (``anchor_budget`` simulations each; 0: none); then
+    Its two ends are refined by :func:`optimise`'s search (``anchor_budget`` simulations each, None:
+    :func:`default_budget`, which a search over several variables needs for its initial grid; 0: none); then
     each front point's neighbours a step away along each variable are simulated and a neighbour that dominates
     the point replaces it, for at most ``polish_rounds`` rounds at each step of ``polish_steps`` (fractions of
     the bounds' range).  A Dataset over ``front`` point, sorted by the first objective, with the variables and
@@ -499,6 +506,7 @@ def pareto_front(
         raise ValueError(f"population = {population!r}, generations = {generations!r}: must be integers >= 4, >= 1")
     evaluator = Evaluator(problem, objectives, progress)
     low, high = problem.low, problem.high
+    anchor_budget = default_budget(len(low)) if anchor_budget is None else anchor_budget
 
     class _Problem(Problem):
         def __init__(self):
