@@ -1379,8 +1379,7 @@ def _optimise(sub, args) -> int:
         doc = {"front": rows, **{k: _json_value(v) for k, v in front.attrs.items()}}
         ok = bool(rows)
     else:
-        k = len(problem.names)
-        budget = args.budget or dopt.default_budget(k)
+        budget = args.budget or dopt.default_budget(len(problem.names))
         try:
             found = dopt.optimise(problem, args.objective, budget, progress=not args.quiet)
         except ValueError as exc:
@@ -1495,13 +1494,9 @@ def _sweep(sub, args) -> int:
     probe.omega, probe.omega_deg_per_s = omega[0], None
     probe.mass, probe.drawbar, probe.gravity = args.mass[0], args.drawbar[0], args.gravity[0]
     geometry, conditions, solver = _inputs(sub, probe)
-    swept = {name: values for name, values in grids.items() if len(values) > 1}
-    conditions = replace(conditions, **{name: values[0] for name, values in grids.items() if len(values) == 1})
     given = {"omega": "--omega" if args.omega is not None else "--omega-deg-per-s"}
     try:
-        cube = condition_cube(
-            geometry, conditions, solver, swept or {"omega": omega}, threads=args.threads, progress=not args.quiet
-        )
+        cube = condition_cube(geometry, conditions, solver, grids, threads=args.threads, progress=not args.quiet)
     except ValueError as exc:
         _flag_error(sub, exc, given)
     record = {"command": ["rft", *args.argv], "design": geometry.design, "medium": conditions.medium.name}

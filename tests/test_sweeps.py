@@ -177,6 +177,11 @@ def test_condition_cube_of_any_wheel_is_its_points_simulated(tmp_path):
     assert json.loads(cube.attrs["design_parameters_json"])["formula"] == "0.1*(1 + 0.1*cos(6*phi))"
     write_netcdf(cube, tmp_path / "cube.nc")  # CF types throughout: it writes and reads back
     xr.testing.assert_identical(xr.load_dataset(tmp_path / "cube.nc"), cube)
+    # a grid of one value sets its condition; where none has more, the first grid stays a dimension
+    one = condition_cube(wheel, base, solver, {"mass": [4.0], "omega": [1.0, 3.0]})
+    assert dict(one.sizes) == {"omega": 2} and float(one["mass"]) == 4.0
+    np.testing.assert_array_equal(one["v_avg"].values, cube["v_avg"].isel(mass=1, omega=[0, 2]).values)
+    assert dict(condition_cube(wheel, base, solver, {"mass": [4.0], "omega": [3.0]}).sizes) == {"mass": 1}
     with pytest.raises(ValueError, match=r"mass = -1\.0 kg"):  # before anything runs
         condition_cube(wheel, base, solver, {"mass": [2.0, -1.0]})
     with pytest.raises(ValueError, match="give one or more of omega, mass, drawbar, gravity"):

@@ -233,9 +233,10 @@ def condition_cube(
     """One wheel, any design, over a grid of conditions: ``grids`` maps names of :data:`CONDITION_DIMENSIONS` to
     1-D arrays (SI; their Cartesian product in C order, one batched :func:`sweep`), the rest from ``conditions``.
 
-    A Dataset with one dimension per grid, in ``grids`` order; every sweep field with units and long names (the
-    statuses as CF flags); the other conditions as scalar coordinates; the design's parameters, the solver and the
-    medium in the attributes.  Each grid value is checked (``Conditions.validate``) before anything runs.
+    A Dataset with one dimension per grid of more than one value, in ``grids`` order (a grid of one value sets
+    that condition; where none has more, the first grid stays a dimension); every sweep field with units and long
+    names (the statuses as CF flags); the other conditions as scalar coordinates; the design's parameters, the solver
+    and the medium in the attributes.  Each grid value is checked (``Conditions.validate``) before anything runs.
     """
     unknown = [n for n in grids if n not in CONDITION_DIMENSIONS]
     if unknown or not grids:
@@ -247,6 +248,11 @@ def condition_cube(
             raise ValueError(f"grids[{name!r}]: no values")
         for value in axis:
             replace(conditions, **{name: float(value)}).validate()  # names the field, its value and its range
+    single = {n: float(a[0]) for n, a in zip(names, axes) if a.size == 1}
+    if len(single) == len(names):  # nothing swept: the first grid stays a dimension of one value
+        single.pop(names[0])
+    conditions = replace(conditions, **single)
+    names, axes = [n for n in names if n not in single], [a for n, a in zip(names, axes) if n not in single]
     points = itertools.product(*axes)
     conds = [replace(conditions, **{n: float(v) for n, v in zip(names, p)}) for p in points]
     flat = sweep(geometry, conds, solver, threads=threads, progress=progress, as_dataset=True)
@@ -257,7 +263,7 @@ def condition_cube(
         units, long_name = CONDITION_DIMENSIONS[name]
         coords[name] = (name, axis, {"units": units, "long_name": long_name})
     for name, (units, long_name) in CONDITION_DIMENSIONS.items():
-        if name not in grids:
+        if name not in names:
             coords[name] = ((), float(getattr(conditions, name)), {"units": units, "long_name": long_name})
     coords["tread_width"] = ((), float(conditions.width), {"units": "m", "long_name": "tread width D"})
     cube = xr.Dataset(data, coords=coords)

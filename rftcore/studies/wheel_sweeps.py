@@ -55,11 +55,9 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
         mass=float(grids["mass"][0]),
         width=float(entry["tread_width"]),
         gravity=float(config["gravity"]),
-        drawbar=float(grids["drawbar"][0]),
         medium=media.medium(config["medium"]),
     )
-    swept = {k: v for k, v in grids.items() if v.size > 1} or {"omega": grids["omega"]}
-    return condition_cube(geometry, base, solver, swept, threads=threads)
+    return condition_cube(geometry, base, solver, grids, threads=threads)
 
 
 def summary_row(name: str, cube) -> dict:
