@@ -1,8 +1,9 @@
 """Command line: ``rft simulate DESIGN [flags]`` (SI units; ``*-deg`` flags for angles),
 ``rft animate DESIGN [flags] --output FILE.gif``, ``rft forces DESIGN [flags] --sinkage H (--slip S | --vx V)
---omega W``, ``rft slip-curve DESIGN [flags] --mass M [--slips START:STOP:STEP] [--dynamic | --model rft3d]``,
+--omega W``, ``rft slip-curve DESIGN [flags] --mass M [--slips START:STOP:STEP] [--dynamic] [--model rft3d]``,
 ``rft optimise DESIGN --bounds NAME=LOW:HIGH [--objective O] [--pareto O2 | --bands] [conditions] [--json]``,
-``rft sweep DESIGN [flags] --omega GRID --mass GRID [--drawbar GRID] [--gravity GRID] --output FILE.nc``,
+``rft sweep DESIGN [flags] --omega GRID --mass GRID [--drawbar GRID] [--gravity GRID] [--model rft3d
+[--slip-angle-deg GRID]] --output FILE.nc``,
 ``rft verify-archive FILE``, ``rft open-archive FILE``.  DESIGN is a built-in design or the user's own:
 ``outline --file F.csv|.npy|.svg|.stl [--scale S]``, ``polar --r EXPR`` or ``grousered`` (docs/outlines.md).
 
@@ -427,8 +428,9 @@ def _add_interaction_arguments(p):
     )
 
 
-def _add_rft3d_arguments(p, slip_angle=True):
-    """--model and the 3D law's flags (``forces``, ``simulate``)."""
+def _add_rft3d_arguments(p, slip_angle=True, grid=False):
+    """--model and the 3D law's flags (``forces``, ``simulate``; with ``grid``, ``sweep``'s --slip-angle-deg takes a
+    grid, :func:`_value_grid`)."""
     g = p.add_argument_group("3D law (--model rft3d: Agarwal et al. 2023 on a mesh of the design; docs/rft3d.md)")
     g.add_argument(
         "--model",
@@ -454,9 +456,10 @@ def _add_rft3d_arguments(p, slip_angle=True):
     if slip_angle:
         g.add_argument(
             "--slip-angle-deg",
-            type=float,
+            type=_value_grid if grid else float,
             default=None,
-            help="side-slip angle of the axle's velocity, deg, in (-90, 90)",
+            help="side-slip angle of the axle's velocity, deg, in (-90, 90)"
+            + ("; V, a,b,c or START:STOP:STEP" if grid else ""),
         )
 
 
@@ -596,7 +599,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--dynamic",
         action="store_true",
         help="also simulate the free wheel (exact averaging) under each quasi-static drawbar pull and report its "
-        "steady slip, sinkage and torque (a round wheel needs a ramp of about --contact-smoothing 0.01 to settle)",
+        "steady slip, sinkage and torque (a round wheel needs a ramp of about --contact-smoothing 0.01 to settle; "
+        "with --model rft3d the 3D law's planar runs, side slip held at --slip-angle-deg)",
     )
     sc.add_argument("--threads", type=int, default=1, help="threads for --dynamic (default 1)")
     so = slc.add_mutually_exclusive_group()
@@ -606,8 +610,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_optimise_parser(sub)
     swp = sub.add_parser(
         "sweep",
-        help="one wheel (any design, your own outline too) over grids of omega, mass, drawbar and gravity, as a "
-        "NetCDF cube",
+        help="one wheel (any design, your own outline too) over grids of omega, mass, drawbar and gravity (and the "
+        "side-slip angle under --model rft3d), as a NetCDF cube",
         description="Simulate the wheel at every point of the grids (one batched call; Ctrl-C leaves no file) and "
         "write a CF-1.10 NetCDF cube: one dimension per condition given more than one value, every field with units "
         "and long names, failed points NaN with their status. Exits 1 when some point is not ok (the cube is "
@@ -616,6 +620,7 @@ def build_parser() -> argparse.ArgumentParser:
     swp._negative_number_matcher = NEGATIVE_VALUE
     _add_design_arguments(swp)
     _add_condition_and_solver_arguments(swp, grids=True)
+    _add_rft3d_arguments(swp, grid=True)
     swp.set_defaults(averaging="exact")  # as the workflow's cubes: the settled average, the thesis window beside it
     sw = swp.add_argument_group("output")
     sw.add_argument(
@@ -1086,8 +1091,6 @@ def _slip_curve(sub, args) -> int:
     columns = CURVE_COLUMNS
     try:
         if args.model == "rft3d":
-            if args.dynamic:
-                sub.error("--dynamic: the free-wheel runs use the 2D law; with --model rft3d the curve is quasi-static")
             columns = CURVE_COLUMNS_3D
             mesh, law = _law3d(sub, args, geometry, kwargs)
             qs = rft3d_api.slip_curve(mesh, args.slips, args.mass, spring_mass=args.spring_mass, **law)
@@ -1102,24 +1105,22 @@ def _slip_curve(sub, args) -> int:
     curves = {"quasi_static": qs}
     if args.dynamic:
         ok = np.isfinite(qs["drawbar_pull"])
-        solver = SolverSettings(
-            averaging="exact",
-            contact_smoothing=kwargs["contact_smoothing"],
-            direction_smoothing=kwargs["direction_smoothing"],
-        )
-        dyn = interaction.dynamic_slip_curve(
-            geometry,
-            qs["drawbar_pull"][ok],
-            args.mass,
-            omega=args.omega,
-            width=kwargs["width"],
-            spring_mass=args.spring_mass,
-            medium=kwargs["medium"],
-            gravity=kwargs["gravity"],
-            solver=solver,
-            threads=args.threads,
-        )
-        dyn = {k: dyn[k] for k in CURVE_COLUMNS}
+        drawbars = qs["drawbar_pull"][ok]
+        free = dict(omega=args.omega, spring_mass=args.spring_mass, gravity=kwargs["gravity"], threads=args.threads)
+        if args.model == "rft3d":  # free runs under the 3D law, side slip held (rft simulate --model rft3d's)
+            dyn = rft3d_api.dynamic_slip_curve(
+                mesh, drawbars, args.mass, slip_angle=law["slip_angle"], medium=law["medium"], **free
+            )
+        else:
+            solver = SolverSettings(
+                averaging="exact",
+                contact_smoothing=kwargs["contact_smoothing"],
+                direction_smoothing=kwargs["direction_smoothing"],
+            )
+            dyn = interaction.dynamic_slip_curve(
+                geometry, drawbars, args.mass, width=kwargs["width"], medium=kwargs["medium"], solver=solver, **free
+            )
+        dyn = {k: dyn[k] for k in columns}
         dyn["status"] = [Status(int(c)).name.lower() for c in dyn["status"]]
         curves["dynamic"] = dyn
     all_ok = all(s == "ok" for c in curves.values() for s in c["status"])
@@ -1488,25 +1489,39 @@ def _sweep(sub, args) -> int:
     _check_output_path(sub, "--output", args.output, ".nc")
     if not (isinstance(args.threads, int) and args.threads >= 1):
         sub.error(f"--threads = {args.threads}: must be an integer >= 1")
+    _check_model_flags(sub, args)
     omega = args.omega if args.omega is not None else [w * DEG for w in args.omega_deg_per_s]
     grids = {"omega": omega, "mass": args.mass, "drawbar": args.drawbar, "gravity": args.gravity}
     probe = copy.copy(args)  # the shared flags' checks at the grids' first values
     probe.omega, probe.omega_deg_per_s = omega[0], None
     probe.mass, probe.drawbar, probe.gravity = args.mass[0], args.drawbar[0], args.gravity[0]
     geometry, conditions, solver = _inputs(sub, probe)
+    law3d = {}
+    if args.model == "rft3d":  # each point a free run under the 3D law, as rft simulate --model rft3d
+        for angle in args.slip_angle_deg or ():
+            probe.slip_angle_deg = angle
+            _slip_angle(sub, probe)
+        law3d = dict(zip(("mesh", "medium3d"), _mesh_and_medium(sub, probe, geometry)))
+        if args.slip_angle_deg is not None:
+            grids["slip_angle"] = [a * DEG for a in args.slip_angle_deg]
+        solver = replace(solver, averaging="exact")
     given = {"omega": "--omega" if args.omega is not None else "--omega-deg-per-s"}
     try:
-        cube = condition_cube(geometry, conditions, solver, grids, threads=args.threads, progress=not args.quiet)
+        cube = condition_cube(
+            geometry, conditions, solver, grids, threads=args.threads, progress=not args.quiet, **law3d
+        )
     except ValueError as exc:
         _flag_error(sub, exc, given)
-    record = {"command": ["rft", *args.argv], "design": geometry.design, "medium": conditions.medium.name}
+    record = {"command": ["rft", *args.argv], "design": geometry.design, "medium": cube.attrs["medium"]}
     attrs = provenance(None)
     attrs["config_json"] = json.dumps(record)
     write_netcdf(cube, args.output, attrs)
     codes = cube["status"].values
     dims = ", ".join(f"{d} {n}" for d, n in cube.sizes.items())
     print(f"wrote {args.output}: {dims}; {status_summary(codes)}")
-    for index in zip(*np.nonzero(codes == Status.NO_STEADY_STATE)):  # the first failed point that a window explains
+    # the 3D runs average whole tread periods, never windows of --periods crossings: nothing to hint there
+    failed = zip(*np.nonzero(codes == Status.NO_STEADY_STATE)) if not law3d else ()
+    for index in failed:  # the first failed point that a window explains
         point = cube.isel(dict(zip(cube["status"].dims, index)))
         hint = _periods_hint(
             geometry,

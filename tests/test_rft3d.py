@@ -424,7 +424,6 @@ def test_cli_slip_curve_rft3d_with_side_slip(capsys):
         np.testing.assert_array_equal(got[key], want[key], err_msg=key)
     assert all(v < 0 for v in got["lateral_force"])  # the sand resists the axle's sideways motion
     for extra, message in (
-        (["--dynamic"], "--dynamic: the free-wheel runs use the 2D law"),
         (["--slip-angle-deg", "95"], "--slip-angle-deg = 95 deg: must be a finite angle in (-90, 90)"),
     ):
         with pytest.raises(SystemExit) as exc:

@@ -18,10 +18,13 @@ from functools import lru_cache
 import numpy as np
 import xarray as xr
 
+from rftcore.api import rft3d
+from rftcore.api.rft3d import slip_tangent
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import FIELD_ATTRS, sweep
 from rftcore.model.geometry import four_spoke, superball, triangle_wheel
 from rftcore.model.media import medium, medium_json
+from rftcore.model.media3d import Medium3D
 from rftcore.model.status import Status, flag_meanings
 from rftcore.model.units import DEG, EARTH_GRAVITY
 
@@ -225,57 +228,109 @@ CONDITION_DIMENSIONS = {
     "drawbar": ("N", "drawbar force opposing +x"),
     "gravity": ("m s-2", "gravitational acceleration"),
 }
+#: What the 3D law adds (``mesh=``): the axle's velocity at (v_x, v_x tan a, v_z), the wheel heading along x.
+SLIP_ANGLE = ("rad", "side-slip angle a of the axle's velocity from the heading")
 
 
 def condition_cube(
-    geometry, conditions: Conditions, solver: SolverSettings, grids: dict, threads: int = 1, progress: bool = False
+    geometry,
+    conditions: Conditions,
+    solver: SolverSettings,
+    grids: dict,
+    threads: int = 1,
+    progress: bool = False,
+    mesh=None,
+    medium3d=None,
 ) -> xr.Dataset:
     """One wheel, any design, over a grid of conditions: ``grids`` maps names of :data:`CONDITION_DIMENSIONS` to
     1-D arrays (SI; their Cartesian product in C order, one batched :func:`sweep`), the rest from ``conditions``.
 
+    ``mesh`` None runs the 2D law on ``geometry``; a :class:`rftcore.model.mesh.WheelMesh` (the design's, e.g.
+    ``mesh.extruded(geometry, width)``) runs each point under the 3D law in ``medium3d``
+    (:func:`rftcore.api.rft3d.sweep`; None: :meth:`Medium3D.matched`), and ``grids`` may then hold ``slip_angle``
+    (rad, :data:`SLIP_ANGLE`; default 0).
+
     A Dataset with one dimension per grid of more than one value, in ``grids`` order (a grid of one value sets
-    that condition; where none has more, the first grid stays a dimension); every sweep field with units and long
-    names (the statuses as CF flags); the other conditions as scalar coordinates; the design's parameters, the solver
-    and the medium in the attributes.  Each grid value is checked (``Conditions.validate``) before anything runs.
+    that condition; where none has more, the first grid stays a dimension); every field with units and long
+    names (the statuses as CF flags); the other conditions as scalar coordinates (angles also in degrees); the
+    design's parameters, the force law, the solver and the medium in the attributes.  Each grid value is checked
+    (``Conditions.validate``) before anything runs.
     """
-    unknown = [n for n in grids if n not in CONDITION_DIMENSIONS]
+    allowed = dict(CONDITION_DIMENSIONS, **({"slip_angle": SLIP_ANGLE} if mesh is not None else {}))
+    unknown = [n for n in grids if n not in allowed]
     if unknown or not grids:
-        raise ValueError(f"grids: {unknown or 'none'}: give one or more of {', '.join(CONDITION_DIMENSIONS)}")
+        extra = "" if mesh is not None else " (slip_angle: the 3D law's, with mesh=)"
+        raise ValueError(f"grids: {unknown or 'none'}: give one or more of {', '.join(allowed)}{extra}")
     names = list(grids)
     axes = [np.asarray(grids[n], dtype=np.float64).ravel() for n in names]
     for name, axis in zip(names, axes):
         if axis.size == 0:
             raise ValueError(f"grids[{name!r}]: no values")
         for value in axis:
-            replace(conditions, **{name: float(value)}).validate()  # names the field, its value and its range
+            if name == "slip_angle":
+                slip_tangent(float(value))
+            else:
+                replace(conditions, **{name: float(value)}).validate()  # names the field, its value and its range
     single = {n: float(a[0]) for n, a in zip(names, axes) if a.size == 1}
     if len(single) == len(names):  # nothing swept: the first grid stays a dimension of one value
         single.pop(names[0])
-    conditions = replace(conditions, **single)
     names, axes = [n for n in names if n not in single], [a for n, a in zip(names, axes) if n not in single]
-    points = itertools.product(*axes)
-    conds = [replace(conditions, **{n: float(v) for n, v in zip(names, p)}) for p in points]
-    flat = sweep(geometry, conds, solver, threads=threads, progress=progress, as_dataset=True)
+    slip_angle = single.pop("slip_angle", 0.0)  # not a field of Conditions
+    conditions = replace(conditions, **single)
+    points = [dict(zip(names, map(float, p))) for p in itertools.product(*axes)]
+    conds = [replace(conditions, **{n: v for n, v in p.items() if n != "slip_angle"}) for p in points]
+    if mesh is None:
+        flat = sweep(geometry, conds, solver, threads=threads, progress=progress, as_dataset=True)
+    else:
+        angles = [p.get("slip_angle", slip_angle) for p in points]
+        flat = rft3d.sweep(
+            mesh, conds, solver, medium=medium3d, slip_angle=angles, threads=threads, progress=progress, as_dataset=True
+        )
     shape = tuple(a.size for a in axes)
     data = {k: (names, v.values.reshape(shape), v.attrs) for k, v in flat.data_vars.items()}
     coords = {}
     for name, axis in zip(names, axes):
-        units, long_name = CONDITION_DIMENSIONS[name]
+        units, long_name = allowed[name]
         coords[name] = (name, axis, {"units": units, "long_name": long_name})
-    for name, (units, long_name) in CONDITION_DIMENSIONS.items():
+    for name, (units, long_name) in allowed.items():
         if name not in names:
-            coords[name] = ((), float(getattr(conditions, name)), {"units": units, "long_name": long_name})
-    coords["tread_width"] = ((), float(conditions.width), {"units": "m", "long_name": "tread width D"})
+            value = slip_angle if name == "slip_angle" else float(getattr(conditions, name))
+            coords[name] = ((), value, {"units": units, "long_name": long_name})
+    if "slip_angle" in coords:
+        dims, values, attrs = coords["slip_angle"]
+        coords["slip_angle_deg"] = (
+            dims,
+            np.asarray(values) / DEG,
+            {"units": "degree", "long_name": f"{attrs['long_name']} (degrees)"},
+        )
+    coords["tread_width"] = (
+        (),
+        float(conditions.width if mesh is None else mesh.width),
+        {"units": "m", "long_name": "tread width D"},
+    )
     cube = xr.Dataset(data, coords=coords)
     cube.attrs.update(
         title=f"RFT sweep of one {geometry.design} wheel over {', '.join(names)}",
         design=geometry.design,
         design_parameters_json=json.dumps(geometry.parameters, sort_keys=True, default=float),
+        force_law="rft2d" if mesh is None else "rft3d",
         averaging=solver.averaging,
         solver_json=json.dumps(solver_record(solver), sort_keys=True),
-        medium=conditions.medium.name,
-        medium_json=medium_json(conditions.medium),
     )
+    if mesh is None:
+        cube.attrs.update(medium=conditions.medium.name, medium_json=medium_json(conditions.medium))
+    else:
+        medium3d = Medium3D.matched() if medium3d is None else medium3d
+        cube.attrs.update(
+            title=cube.attrs["title"] + " (3D law)",
+            medium=medium3d.name,
+            mu_int=medium3d.mu_int,
+            mu_surf=medium3d.mu_surf,
+            density_kg_m3=medium3d.density,
+            lead_ramp=rft3d.DYNAMICS_LEAD_RAMP,
+            n_facets=mesh.n_facets,
+            outer_radius_m=float(mesh.outer_radius),
+        )
     return cube
 
 

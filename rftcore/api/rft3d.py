@@ -16,8 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rftcore.api.interaction import _drive, _equilibria, _finite_array, _velocity
+from rftcore.api.interaction import _drive, _efficiency, _equilibria, _finite_array, _velocity
 from rftcore.api.settings import Conditions, SolverSettings
+from rftcore.api.simulation import FIELD_ATTRS as FIELD_ATTRS_2D
+from rftcore.api.simulation import ProgressCounter, point_dataset, run_blocks
 from rftcore.kernels.interaction import L_CONTACT, L_FX, L_FZ, L_TORQUE, N_LOAD, N_STATE
 from rftcore.kernels.rft3d import (
     D_DRAWBAR,
@@ -57,7 +59,16 @@ from rftcore.model.status import Status
 from rftcore.model.units import EARTH_GRAVITY
 from rftcore.model.validation import check_count, check_finite
 
-__all__ = ["loads", "pack_mesh", "simulate", "sinkage_equilibrium", "slip_curve", "sweep"]
+__all__ = [
+    "FIELD_ATTRS",
+    "dynamic_slip_curve",
+    "loads",
+    "pack_mesh",
+    "simulate",
+    "sinkage_equilibrium",
+    "slip_curve",
+    "sweep",
+]
 
 LOAD_KEYS = ("fx", "fy", "fz", "mx", "my", "mz", "torque", "n_contact")
 _COLUMNS = (L3_FX, L3_FY, L3_FZ, L3_MX, L3_MY, L3_MZ, L3_TORQUE, L3_CONTACT)
@@ -116,7 +127,7 @@ def pack_mesh(
     )
 
 
-def _slip_tangent(slip_angle):
+def slip_tangent(slip_angle):
     a = _finite_array("slip_angle", slip_angle, unit="rad")
     if np.any(np.abs(a) >= 0.5 * math.pi):
         raise ValueError(f"slip_angle = {slip_angle!r} rad: must be in (-pi/2, pi/2) (-90 to 90 deg, exclusive)")
@@ -151,7 +162,7 @@ def loads(
     h = _finite_array("sinkage", sinkage, unit="m")
     om = _finite_array("omega", omega, 0.0, unit="rad/s")
     v = _velocity(vx, slip, om, packed.outer_radius)
-    tan_a = _slip_tangent(slip_angle)
+    tan_a = slip_tangent(slip_angle)
     w = _finite_array("vz", vz, unit="m/s")
     ph = _finite_array("phase", phase, unit="rad")
     shape = np.broadcast(h, v, tan_a, w, om, ph).shape
@@ -210,7 +221,7 @@ def sinkage_equilibrium(
     :func:`rftcore.api.interaction.sinkage_equilibrium`).  Returns "sinkage" (m, NaN without a root), "status"
     (:class:`rftcore.api.interaction.EquilibriumStatus`) and the loads there (NaN without a root)."""
     packed = pack_mesh(mesh, Medium3D.matched() if medium is None else medium, gravity, phase_average)
-    tan_a = float(_slip_tangent(slip_angle))
+    tan_a = float(slip_tangent(slip_angle))
     planar = _Planar(packed, tan_a)
     h, status, flat, shape = _equilibria(planar, mass, spring_mass, gravity, vx, slip, vz, omega, phase, max_sinkage)
     out = planar.full(np.column_stack([np.nan_to_num(h, nan=0.0)] + flat))
@@ -310,7 +321,11 @@ def simulate(
     solver.validate()
     medium = Medium3D.matched() if medium is None else medium
     packed = pack_mesh(mesh, medium, conditions.gravity, lead_ramp=lead_ramp)
-    tan_a = float(_slip_tangent(slip_angle))
+    return _run_packed(mesh, packed, conditions, solver, float(slip_tangent(slip_angle)))
+
+
+def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solver: SolverSettings, tan_a: float):
+    """:func:`simulate` on checked inputs and the mesh packed at the conditions' gravity."""
     omega = conditions.omega
     t_end = solver.resolved_duration(omega)
     params = np.zeros(N_DPARAMS)
@@ -352,8 +367,9 @@ def simulate(
     window = half if mesh.symmetry == 0 else max(period, math.floor(half / period) * period)
     t0 = t_end - window
     t = traj[:, T_T]
-    if t[0] > t0:
-        raise ValueError(f"the averaging window ({window:g} s) does not fit the stored trajectory; shorten duration")
+    if t[0] > t0:  # more steps than the ring buffer holds in the window: a budget, as max_steps
+        result["status"] = Status.STEP_BUDGET
+        return result
 
     def at(col, when):
         return float(np.interp(when, t, traj[:, col]))
@@ -384,8 +400,112 @@ def simulate(
     return result
 
 
-def sweep(mesh: WheelMesh, conditions, solver: SolverSettings = SolverSettings(averaging="exact"), **kwargs) -> dict:
-    """:func:`simulate` at each of a list of conditions: a dict of arrays (the keys of :func:`simulate`; the
-    status as integer codes)."""
-    rows = [simulate(mesh, c, solver, **kwargs) for c in conditions]
-    return {k: np.array([int(r[k]) if k == "status" else r[k] for r in rows]) for k in rows[0]} if rows else {}
+#: The fields of :func:`simulate` and :func:`sweep` (``as_dataset``): name -> (units, long_name), the 2D law's
+#: where the two share a name.
+FIELD_ATTRS = {
+    **{k: FIELD_ATTRS_2D[k] for k in ("status", "v_avg", "power_avg", "slip", "axle_height_avg")},
+    "fy_avg": ("N", "mean lateral force on the wheel (+y along the axle; reported, not integrated)"),
+    "mx_avg": ("N m", "mean moment about the heading x (reported, not integrated)"),
+    "mz_avg": ("N m", "mean moment about the vertical z (reported, not integrated)"),
+    **{k: FIELD_ATTRS_2D[k] for k in ("t_first", "t_last", "n_steps")},
+}
+
+
+def sweep(
+    mesh: WheelMesh,
+    conditions,
+    solver: SolverSettings = SolverSettings(averaging="exact"),
+    *,
+    medium: Medium3D | None = None,
+    slip_angle=0.0,
+    lead_ramp: float = DYNAMICS_LEAD_RAMP,
+    threads: int = 1,
+    progress: bool = False,
+    as_dataset: bool = False,
+):
+    """:func:`simulate` at each of a list of conditions, on ``threads`` threads (a point's numbers do not depend on
+    them); ``slip_angle`` (rad) one angle for every point or one per condition.  Every input is checked before any
+    point runs.  Returns a dict of arrays (the keys of :func:`simulate`, the status as integer codes), or with
+    ``as_dataset`` a Dataset over ``point`` with units and long names (:data:`FIELD_ATTRS`); ``progress`` prints a
+    counter to stderr."""
+    conds = list(conditions)
+    for i, c in enumerate(conds):
+        if not isinstance(c, Conditions):
+            raise TypeError(f"conditions[{i}] = {c!r}: must be a rftcore.Conditions")
+        c.validate()
+    angles = _finite_array("slip_angle", slip_angle, unit="rad").ravel()
+    if angles.size not in (1, len(conds)):
+        raise ValueError(
+            f"slip_angle: {angles.size} angles for {len(conds)} conditions: give one, or one per condition"
+        )
+    slip_tangent(angles)
+    solver.validate()
+    check_count("threads", threads, 1)
+    medium = Medium3D.matched() if medium is None else medium
+    packed = {g: pack_mesh(mesh, medium, g, lead_ramp=lead_ramp) for g in sorted({c.gravity for c in conds})}
+    tangents = np.broadcast_to(np.tan(angles), (len(conds),))
+    rows = [None] * len(conds)
+    counter = ProgressCounter(len(conds), progress)
+
+    def work(start, stop):
+        for i in range(start, stop):
+            rows[i] = _run_packed(mesh, packed[conds[i].gravity], conds[i], solver, float(tangents[i]))
+        counter.add(stop - start)
+
+    run_blocks(len(conds), threads, work, block=1)
+    result = {k: np.array([int(r[k]) if k in ("status", "n_steps") else r[k] for r in rows]) for k in FIELD_ATTRS}
+    if not rows:
+        result = {k: np.array([], dtype=np.int64 if k in ("status", "n_steps") else np.float64) for k in FIELD_ATTRS}
+    return point_dataset(result, solver, FIELD_ATTRS) if as_dataset else result
+
+
+def dynamic_slip_curve(
+    mesh: WheelMesh,
+    drawbars,
+    mass: float,
+    *,
+    omega: float = 1.0,
+    slip_angle: float = 0.0,
+    spring_mass: float = 0.0,
+    medium: Medium3D | None = None,
+    gravity: float = EARTH_GRAVITY,
+    solver: SolverSettings = SolverSettings(averaging="exact"),
+    initial_axle_height: float | None = None,
+    lead_ramp: float = DYNAMICS_LEAD_RAMP,
+    threads: int = 1,
+) -> dict:
+    """The slip curve of the free-driving wheel under the 3D law, side slip held at ``slip_angle``: one
+    :func:`simulate` per drawbar force (N, opposing +x), read at its steady state, as
+    :func:`rftcore.api.interaction.dynamic_slip_curve` under the 2D law.  ``initial_axle_height`` None starts the
+    wheel resting on the surface (axle at R_out).  Returns arrays over ``drawbars``: "drawbar_pull" (N), "slip",
+    "vx" (m/s, mean), "sinkage" (m, R_out - mean axle height), "lateral_force" (N, mean F_y), "torque" (N m, mean
+    power / omega), "power" (W), "efficiency", "mx", "mz" (N m, means), "status" (:class:`rftcore.Status` codes;
+    NaN results where not ok)."""
+    db = _finite_array("drawbars", drawbars, unit="N").ravel()
+    z0 = mesh.outer_radius if initial_axle_height is None else initial_axle_height
+    conds = [
+        Conditions(
+            omega=omega,
+            mass=mass,
+            width=mesh.width,  # not read by the 3D law: the mesh has its width
+            gravity=gravity,
+            drawbar=float(d),
+            spring_mass=spring_mass,
+            initial_axle_height=z0,
+        )
+        for d in db
+    ]
+    r = sweep(mesh, conds, solver, medium=medium, slip_angle=slip_angle, lead_ramp=lead_ramp, threads=threads)
+    return {
+        "drawbar_pull": db,
+        "slip": r["slip"],
+        "vx": r["v_avg"],
+        "sinkage": mesh.outer_radius - r["axle_height_avg"],
+        "lateral_force": r["fy_avg"],
+        "torque": r["power_avg"] / omega,
+        "power": r["power_avg"],
+        "efficiency": _efficiency(db, r["v_avg"], r["power_avg"]),
+        "mx": r["mx_avg"],
+        "mz": r["mz_avg"],
+        "status": r["status"],
+    }

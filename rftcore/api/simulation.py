@@ -98,11 +98,11 @@ def _broadcast(geometry, conditions):
     return geoms, conds
 
 
-def _dataset(result: dict, solver: SolverSettings) -> xr.Dataset:
-    """The fields of a sweep as a Dataset over ``point``, with units and long names (flags for the statuses)."""
+def point_dataset(result: dict, solver: SolverSettings, field_attrs: dict = FIELD_ATTRS) -> xr.Dataset:
+    """The fields of a sweep as a Dataset over ``point``, with units and long names from ``field_attrs`` (name ->
+    (units, long_name), in its order; the statuses as CF flags)."""
     data = {}
-    for name in SWEEP_FIELDS:
-        units, long_name = FIELD_ATTRS[name]
+    for name, (units, long_name) in field_attrs.items():
         attrs = {"units": units, "long_name": long_name}
         if name in FLAG_FIELDS:
             del attrs["units"]
@@ -111,6 +111,22 @@ def _dataset(result: dict, solver: SolverSettings) -> xr.Dataset:
     n = len(result["status"])
     point = ("point", np.arange(n, dtype=np.int64), {"long_name": "point index (order of the inputs)"})
     return xr.Dataset(data, coords={"point": point}, attrs={"averaging": solver.averaging})
+
+
+class ProgressCounter:
+    """``rftcore: k/n points`` on stderr as points finish (thread-safe); silent unless ``shown``."""
+
+    def __init__(self, n: int, shown: bool = True):
+        self.n, self.shown, self.done = n, shown, 0
+        self._lock = threading.Lock()
+
+    def add(self, k: int) -> None:
+        if not self.shown:
+            return
+        with self._lock:
+            self.done += k
+            end = "" if self.done < self.n else "\n"
+            print(f"\rrftcore: {self.done}/{self.n} points", end=end, file=sys.stderr, flush=True)
 
 
 def run_blocks(n: int, threads: int, work, block: int | None = None) -> list[float]:
@@ -182,15 +198,11 @@ def sweep(
     n = len(conds)
     args = pack(geoms, conds, solver)
     out = np.full((n, layout.N_OUT), np.nan)
-    done = [0]
-    lock = threading.Lock()
+    counter = ProgressCounter(n, progress)
 
     def work(start, stop):
         batch.run_points(start, stop, out=out, **args)
-        if progress:
-            with lock:
-                done[0] += stop - start
-                print(f"\rrftcore: {done[0]}/{n} points", end="" if done[0] < n else "\n", file=sys.stderr, flush=True)
+        counter.add(stop - start)
 
     run_blocks(n, threads, work, chunk)
     result = {}
@@ -198,7 +210,7 @@ def sweep(
         result[name] = out[:, col].astype(np.int64) if name in INTEGER_FIELDS else out[:, col].copy()
     result["slip"], result["cost_of_transport"] = derived(out, geoms, conds)
     result = {k: result[k] for k in SWEEP_FIELDS}
-    return _dataset(result, solver) if as_dataset else result
+    return point_dataset(result, solver) if as_dataset else result
 
 
 def simulate(

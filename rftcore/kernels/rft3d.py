@@ -426,7 +426,7 @@ def _store(traj, n, t, y, acc):
     return n + 1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")  # nogil: api.rft3d.sweep runs points on threads
 def integrate_planar(y0, t_end, rtol, atol, max_step, max_steps, z_floor, cx, cy, cz, nx, ny, nz, area, coeffs,
                      params, traj):  # fmt: skip
     """Integrate (v_x, v_z, x, z, E) from t = 0 over [0, t_end] with ode45's method and step control.

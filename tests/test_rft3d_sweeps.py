@@ -1,0 +1,191 @@
+"""Sweeps and free-wheel slip curves under the 3D law: rftcore.api.rft3d.sweep and dynamic_slip_curve,
+api.cubes.condition_cube with a mesh, and the CLI's ``rft sweep --model rft3d`` and ``rft slip-curve --model rft3d
+--dynamic`` (docs/rft3d.md)."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rftcore import Conditions, four_spoke
+from rftcore.api import rft3d
+from rftcore.api.cubes import condition_cube
+from rftcore.api.settings import SolverSettings
+from rftcore.cli import main
+from rftcore.model.media3d import Medium3D
+from rftcore.model.mesh import extruded
+from rftcore.model.status import Status
+
+MEDIUM = Medium3D(0.4, 0.3, 1500.0)
+BEND = 150 * math.pi / 180
+#: A coarse Table 2.3 four-spoke (576 facets): a run of 4 turns takes about 0.1 s.
+MESH = extruded(four_spoke(BEND, 0.1, segments_per_bar=4), 0.2, plate_thickness=0.004)
+CONDITIONS = Conditions(omega=0.8, mass=20.0, width=0.2, gravity=3.71)
+SOLVER = SolverSettings(averaging="exact", exact_turns=4, steady_rtol=0.05)
+
+
+def alone(conditions, angle, solver=SOLVER, medium=MEDIUM):
+    return rft3d.simulate(MESH, conditions, solver, medium=medium, slip_angle=angle)
+
+
+def test_sweep_on_two_threads_is_each_point_run_alone_bit_for_bit():
+    conds = [CONDITIONS, Conditions(omega=1.2, mass=12.0, width=0.2, gravity=3.71, drawbar=2.0), CONDITIONS]
+    angles = [0.0, 0.15, -0.3]
+    swept = rft3d.sweep(MESH, conds, SOLVER, medium=MEDIUM, slip_angle=angles, threads=2)
+    for i, (c, a) in enumerate(zip(conds, angles)):
+        ref = alone(c, a)
+        for key in rft3d.FIELD_ATTRS:
+            assert swept[key][i] == pytest.approx(float(ref[key]), rel=0, abs=0), key
+    assert swept["fy_avg"][1] < 0 < swept["fy_avg"][2]  # the sand resists the lateral motion, either way
+    ds = rft3d.sweep(MESH, conds[:1], SOLVER, medium=MEDIUM, as_dataset=True)
+    assert list(ds.data_vars) == list(rft3d.FIELD_ATTRS)
+    assert ds["fy_avg"].attrs["units"] == "N" and "flag_meanings" in ds["status"].attrs
+
+
+def test_sweep_checks_every_input_before_any_point_runs(monkeypatch):
+    ran = []
+    monkeypatch.setattr(rft3d, "_run_packed", lambda *a: ran.append(a))
+    with pytest.raises(ValueError, match="slip_angle.*-90 to 90"):
+        rft3d.sweep(MESH, [CONDITIONS, CONDITIONS], SOLVER, slip_angle=[0.1, 1.6])
+    with pytest.raises(ValueError, match="slip_angle: 3 angles for 2 conditions"):
+        rft3d.sweep(MESH, [CONDITIONS, CONDITIONS], SOLVER, slip_angle=[0.1, 0.2, 0.3])
+    with pytest.raises(ValueError, match="mass"):
+        rft3d.sweep(MESH, [CONDITIONS, Conditions(omega=1.0, mass=-1.0, width=0.2)], SOLVER)
+    with pytest.raises(ValueError, match="threads"):
+        rft3d.sweep(MESH, [CONDITIONS], SOLVER, threads=0)
+    assert ran == []
+
+
+def test_a_window_longer_than_the_stored_trajectory_is_a_failed_point_not_an_exception(monkeypatch):
+    monkeypatch.setattr(rft3d, "TRAJECTORY_CAPACITY", 200)  # fewer rows than the window's steps
+    r = rft3d.sweep(MESH, [CONDITIONS], SOLVER, medium=MEDIUM)
+    assert r["status"][0] == Status.STEP_BUDGET and np.isnan(r["v_avg"][0])
+
+
+def test_side_slip_to_either_side_mirrors_the_lateral_loads():
+    """A wheel symmetric about its mid-plane: +a and -a give the same v, P and height and opposite F_y, M_x, M_z
+    (to the integrator's step-control noise: the mirrored runs take a few different steps)."""
+    r = rft3d.sweep(MESH, [CONDITIONS, CONDITIONS], SOLVER, medium=MEDIUM, slip_angle=[0.25, -0.25], threads=2)
+    assert np.all(r["status"] == 0)
+    for key in ("v_avg", "power_avg", "axle_height_avg"):
+        assert r[key][1] == pytest.approx(r[key][0], rel=5e-4)
+    for key in ("fy_avg", "mx_avg", "mz_avg"):
+        assert abs(r[key][0]) > 1e-3
+        assert r[key][1] == pytest.approx(-r[key][0], rel=5e-4)
+
+
+def test_condition_cube_under_the_3d_law_sweeps_the_side_slip_angle():
+    geometry = four_spoke(BEND, 0.1, segments_per_bar=4)
+    grids = {"omega": [0.8, 1.2], "slip_angle": [0.0, 0.2], "mass": [20.0]}
+    cube = condition_cube(geometry, CONDITIONS, SOLVER, grids, threads=2, mesh=MESH, medium3d=MEDIUM)
+    assert cube["v_avg"].dims == ("omega", "slip_angle")
+    assert cube.attrs["force_law"] == "rft3d" and cube.attrs["mu_surf"] == 0.3 and cube.attrs["n_facets"] == 576
+    np.testing.assert_allclose(cube["slip_angle_deg"], [0.0, 0.2 / (math.pi / 180)])
+    assert float(cube["mass"]) == 20.0 and float(cube["tread_width"]) == MESH.width
+    for omega in grids["omega"]:
+        for angle in grids["slip_angle"]:
+            ref = alone(Conditions(omega=omega, mass=20.0, width=0.2, gravity=3.71), angle)
+            point = cube.sel(omega=omega, slip_angle=angle)
+            for key in ("v_avg", "power_avg", "fy_avg", "mz_avg", "n_steps"):
+                assert float(point[key]) == float(ref[key]), key
+    one = condition_cube(geometry, CONDITIONS, SOLVER, {"slip_angle": [0.2]}, mesh=MESH, medium3d=MEDIUM)
+    assert one["v_avg"].dims == ("slip_angle",) and float(one["fy_avg"][0]) == alone(CONDITIONS, 0.2)["fy_avg"]
+
+
+def test_condition_cube_refuses_a_side_slip_angle_without_a_mesh_or_out_of_range():
+    geometry = four_spoke(BEND, 0.1, segments_per_bar=4)
+    with pytest.raises(ValueError, match="slip_angle: the 3D law's"):
+        condition_cube(geometry, CONDITIONS, SOLVER, {"slip_angle": [0.1]})
+    with pytest.raises(ValueError, match="slip_angle = 2.0 rad"):
+        condition_cube(geometry, CONDITIONS, SOLVER, {"omega": [1.0], "slip_angle": [0.0, 2.0]}, mesh=MESH)
+
+
+def test_dynamic_slip_curve_is_the_free_run_at_each_drawbar():
+    drawbars = [0.0, 3.0]
+    curve = rft3d.dynamic_slip_curve(
+        MESH, drawbars, 20.0, omega=0.8, slip_angle=0.1, medium=MEDIUM, gravity=3.71, solver=SOLVER, threads=2
+    )
+    for i, d in enumerate(drawbars):
+        c = Conditions(omega=0.8, mass=20.0, width=0.2, gravity=3.71, drawbar=d, initial_axle_height=MESH.outer_radius)
+        ref = alone(c, 0.1)
+        assert curve["slip"][i] == ref["slip"] and curve["lateral_force"][i] == ref["fy_avg"]
+        assert curve["sinkage"][i] == MESH.outer_radius - ref["axle_height_avg"]
+        assert curve["torque"][i] == ref["power_avg"] / 0.8
+    assert curve["slip"][1] > curve["slip"][0]  # a harder pull, more slip
+    assert curve["efficiency"][1] == pytest.approx(3.0 * curve["vx"][1] / curve["power"][1])
+
+
+FOUR_SPOKE_3D = [
+    "four-spoke", "--bend-angle-deg", "150", "--length", "0.1", "--segments", "4", "--tread-width", "0.2",
+    "--gravity", "3.71", "--model", "rft3d", "--mu-int", "0.4", "--mu-surf", "0.3", "--density", "1500",
+    "--plate-thickness", "0.004",
+]  # fmt: skip
+
+
+def test_cli_sweep_under_the_3d_law_writes_the_cube_of_condition_cube(tmp_path, capsys):
+    out = tmp_path / "cube.nc"
+    argv = ["sweep", *FOUR_SPOKE_3D, "--mass", "20", "--omega", "0.8", "--slip-angle-deg", "-10,0,10"]
+    argv += ["--duration", str(4 * 2 * math.pi / 0.8), "--steady-rtol", "0.05", "--threads", "2", "-o", str(out)]
+    assert main(argv) == 0
+    assert "slip_angle 3; ok 3" in capsys.readouterr().out
+    cube = xr.open_dataset(out)
+    ref = condition_cube(
+        four_spoke(BEND, 0.1, segments_per_bar=4),
+        CONDITIONS,
+        SolverSettings(averaging="exact", duration=4 * 2 * math.pi / 0.8, steady_rtol=0.05),
+        {"slip_angle": np.array([-10.0, 0.0, 10.0]) * math.pi / 180},
+        mesh=MESH,
+        medium3d=MEDIUM,
+    )
+    for key in ("v_avg", "fy_avg", "mz_avg", "status"):
+        np.testing.assert_array_equal(cube[key].values, ref[key].values)
+    assert cube.attrs["force_law"] == "rft3d"
+    assert json.loads(cube.attrs["config_json"])["command"][-1] == str(out)
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--model", "rft3d", "--plate-thickness", "0.004", "--slip-angle-deg", "0,95"], "--slip-angle-deg = 95 deg"),
+        (["--slip-angle-deg", "10"], "--slip-angle-deg: applies to --model rft3d only"),
+    ],
+)
+def test_cli_sweep_refuses_bad_3d_flags_before_running(tmp_path, capsys, extra, message):
+    out = tmp_path / "c.nc"
+    with pytest.raises(SystemExit) as exc:
+        main(
+            [
+                "sweep",
+                "four-spoke",
+                "--bend-angle-deg",
+                "150",
+                "--length",
+                "0.1",
+                "--tread-width",
+                "0.2",
+                "--mass",
+                "20",
+                "--omega",
+                "1,2",
+                *extra,
+                "-o",
+                str(out),
+            ]
+        )
+    assert exc.value.code == 2 and message in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_cli_dynamic_slip_curve_under_the_3d_law(capsys):
+    argv = ["slip-curve", *FOUR_SPOKE_3D, "--mass", "20", "--omega", "0.8", "--slip-angle-deg", "10"]
+    assert main([*argv, "--slips", "0.2:0.4:0.2", "--dynamic", "--json"]) in (0, 1)
+    doc = json.loads(capsys.readouterr().out)
+    qs, dyn = doc["quasi_static"], doc["dynamic"]
+    assert "lateral_force" in dyn and len(dyn["slip"]) == 2
+    ref = rft3d.dynamic_slip_curve(
+        MESH, qs["drawbar_pull"], 20.0, omega=0.8, slip_angle=10 * math.pi / 180, medium=MEDIUM, gravity=3.71
+    )
+    np.testing.assert_array_equal(np.array(dyn["slip"], dtype=float), ref["slip"])
+    np.testing.assert_array_equal(np.array(dyn["lateral_force"], dtype=float), ref["lateral_force"])
