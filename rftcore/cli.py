@@ -1204,7 +1204,7 @@ def _add_optimise_parser(sub):
         type=int,
         default=None,
         help="most simulations of a single-objective search (default 20 for one variable; the initial grid + 39 for "
-        "more: 60 for two)",
+        "more: 60 for two; with n_grousers, at each of its values)",
     )
     o.add_argument(
         "--pareto",
@@ -1247,6 +1247,7 @@ _VARIABLE_FLAGS = {
     "width": "triangle_width",
     "grouser_height": "grouser_height",
     "grouser_thickness": "grouser_thickness",
+    "n_grousers": "grousers",
 }
 
 
@@ -1275,6 +1276,8 @@ def _optimise_problem(sub, args):
         if var not in variables:
             continue
         value = 0.5 * sum(bounds[var]) if var in bounds else None
+        if var in dopt.INTEGER_VARIABLES.get(args.design, ()) and value is not None:
+            value = round(value)
         given = getattr(probe, dest)
         if var == "vertex_depth_fraction":
             value = value * height if value is not None else given
@@ -1335,7 +1338,7 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
     if args.bands and args.pareto is not None:
         sub.error("--bands: applies to one objective, not to a --pareto front")
     try:
-        return dopt.DesignProblem(
+        problem = dopt.DesignProblem(
             args.design,
             bounds,
             conditions,
@@ -1350,6 +1353,12 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
         message = str(exc)
         flag = next((f for f in ("max_sinkage", "slip_bounds", "drawbar_slip") if message.startswith(f)), "bounds")
         sub.error(f"--{flag.replace('_', '-')}: {message}")
+    if args.pareto is not None and problem.integer_names:
+        sub.error(
+            f"--pareto: {', '.join(problem.integer_names)} takes whole numbers, which the Pareto search does not: "
+            "fix it with its flag (a front per value), or drop --pareto"
+        )
+    return problem
 
 
 def _float(value) -> float:
@@ -1380,7 +1389,7 @@ def _optimise(sub, args) -> int:
         doc = {"front": rows, **{k: _json_value(v) for k, v in front.attrs.items()}}
         ok = bool(rows)
     else:
-        budget = args.budget or dopt.default_budget(len(problem.names))
+        budget = args.budget or dopt.default_budget(len(problem.continuous_names))
         try:
             found = dopt.optimise(problem, args.objective, budget, progress=not args.quiet)
         except ValueError as exc:

@@ -2,6 +2,7 @@
 non-dominated by the grid, failed designs are infeasible, and the searches are deterministic."""
 
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -291,6 +292,71 @@ def test_cli_optimise_grousered_matches_the_api(capsys):
     bounds = ("--bounds", "grouser_height=0.002:0.03")
     code, _, err = run_cli(capsys, "optimise", "grousered", *flags, *bounds, "--pareto", "power", "--bands", *run)
     assert code == 2 and "--bands: applies to one objective" in err
+
+
+def test_the_number_of_grousers_is_searched_over_every_count():
+    """An integer variable: each count in the bounds is simulated once (one batch), and the answer is the best of
+    the same wheels built and simulated here without the optimiser."""
+    from rftcore.api.simulation import sweep
+    from rftcore.model.outlines import grousered
+
+    problem = grouser_problem({"n_grousers": (6, 12)})
+    found = optimise(problem, "cost_of_transport")
+    counts = list(range(6, 13))
+    assert found.n_evaluations == len(counts) and sorted(found.history["n_grousers"].values) == counts
+    wheels = [grousered(0.1, n, 0.01, thickness=0.004, segment_length=0.002) for n in counts]  # 0.01: the default
+    cot = sweep(wheels, problem.conditions, SMOOTHED)["cost_of_transport"]
+    assert found.x == {"n_grousers": counts[int(np.argmin(cot))]} and isinstance(found.x["n_grousers"], int)
+    assert found.value == np.min(cot)
+    assert 0 < int(np.argmin(cot)) < len(counts) - 1  # the least lies inside: too few slip, too many pack the sand
+
+
+def test_a_count_and_a_height_together_are_the_best_of_one_search_per_count():
+    problem = grouser_problem({"n_grousers": (8, 9), "grouser_height": (0.004, 0.02)})
+    found = optimise(problem, "cost_of_transport", 12)
+    heights = {"grouser_height": (0.004, 0.02)}
+    alone = [
+        optimise(DesignProblem("grousered", heights, problem.conditions, {**GROUSERS, "n_grousers": n}, SMOOTHED),
+                 "cost_of_transport", 12)
+        for n in (8, 9)
+    ]  # fmt: skip
+    best = min(alone, key=lambda f: f.value)
+    assert found.value == best.value and found.n_evaluations == sum(f.n_evaluations for f in alone)
+    assert found.x["grouser_height"] == best.x["grouser_height"] and found.x["n_grousers"] in (8, 9)
+
+
+@pytest.mark.parametrize(
+    "bounds, message",
+    [
+        ({"n_grousers": (6.5, 12)}, "must be whole numbers >= 1 (n_grousers is a count)"),
+        ({"n_grousers": (0, 12)}, "must be whole numbers >= 1"),
+        ({"n_grousers": (1, 100)}, "100 combinations of n_grousers: at most 64"),
+    ],
+)
+def test_bad_bounds_on_the_number_of_grousers_are_refused(bounds, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        grouser_problem(bounds).validate()
+
+
+def test_a_pareto_front_over_the_number_of_grousers_is_refused_before_any_simulation(capsys):
+    with pytest.raises(ValueError, match="n_grousers takes whole numbers"):
+        pareto_front(grouser_problem({"n_grousers": (6, 12)}), ("v", "power"))
+    run = ("--omega", "2", "--mass", "5", "--tread-width", "0.05", "--bounds", "n_grousers=6:12")
+    code, out, err = run_cli(capsys, "optimise", "grousered", "--pareto", "power", *run)
+    assert code == 2 and "--pareto: n_grousers takes whole numbers" in err and out == ""
+
+
+def test_cli_optimises_the_number_of_grousers(capsys):
+    import json
+
+    flags = ("--radius", "0.1", "--grouser-height", "0.01", "--grouser-thickness", "0.004", "--segment-length", "0.002")
+    run = ("--omega", "2", "--mass", "5", "--tread-width", "0.05", "--gravity", "3.71", "--quiet", "--json")
+    code, out, _ = run_cli(
+        capsys, "optimise", "grousered", *flags, *run, "--bounds", "n_grousers=6:12", "--objective", "cost_of_transport"
+    )
+    doc = json.loads(out)
+    found = optimise(grouser_problem({"n_grousers": (6, 12)}), "cost_of_transport")
+    assert code == 0 and doc["x"] == found.x and doc["value"] == found.value and doc["n_evaluations"] == 7
 
 
 def test_optimum_bands_search_at_each_chi_node():

@@ -10,13 +10,15 @@ infeasible: it never wins and never raises.
 - :func:`optimise`: one objective (max v, min P, min cost of transport, max drawbar pull at a slip).  A batched
   initial grid over the bounds (bounds included), then SciPy's bounded Brent search (one variable) or bounded
   Nelder-Mead (several) from the best initial design; the best design evaluated is the answer.  Deterministic:
-  no random numbers.
+  no random numbers.  An integer variable (:data:`INTEGER_VARIABLES`: the number of grousers) is searched
+  exhaustively: the continuous search runs at each of its values in the bounds.
 - :func:`pareto_front`: two objectives (v against P or cost of transport) with pymoo's NSGA-II, seeded; the front
   is the non-dominated set of every feasible design evaluated.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import sys
 from dataclasses import dataclass, field
@@ -45,8 +47,13 @@ DESIGN_VARIABLES = {
         "grouser_height": ("m", "grouser height above the rim"),
         "grouser_thickness": ("m", "grouser thickness"),
         "radius": ("m", "rim radius"),
+        "n_grousers": ("1", "number of grousers"),
     },
 }
+#: The variables that take whole numbers only: every value within their bounds is tried (:func:`optimise`).
+INTEGER_VARIABLES = {"grousered": ("n_grousers",)}
+#: At most this many combinations of integer values in one search (each runs a continuous search).
+MAX_INTEGER_COMBINATIONS = 64
 #: Defaults of the fixed design parameters (the thesis' studies: config four_spoke, superball, triangle_wheel).
 #: A ``polar`` wheel (the outline issue's r(phi)) has no fixed list of variables: they are the free parameters of
 #: its formula ``r`` (``a``, ``b`` in ``a*(1 + b*cos(8*phi))``; :func:`rftcore.model.expressions.parameter_names`).
@@ -114,6 +121,14 @@ class DesignProblem:
             low, high = (float(b) for b in pair)
             if not (math.isfinite(low) and math.isfinite(high) and low < high):
                 raise ValueError(f"bounds[{name!r}] = {tuple(pair)!r}: must be two finite numbers, low < high")
+            if name in self.integer_names and not (low == int(low) and high == int(high) and low >= 1):
+                raise ValueError(f"bounds[{name!r}] = {tuple(pair)!r}: must be whole numbers >= 1 ({name} is a count)")
+        combinations = math.prod(len(v) for v in self.integer_values().values())
+        if combinations > MAX_INTEGER_COMBINATIONS:
+            raise ValueError(
+                f"bounds: {combinations} combinations of {', '.join(self.integer_names)}: at most "
+                f"{MAX_INTEGER_COMBINATIONS} (each runs a search); narrow the bounds"
+            )
         unknown = set(self.fixed) - set(DESIGN_DEFAULTS[self.design]) - set(allowed)
         if unknown:
             raise ValueError(f"fixed: {sorted(unknown)} are not parameters of {self.design}")
@@ -150,6 +165,21 @@ class DesignProblem:
     @property
     def names(self) -> tuple:
         return tuple(self.bounds)
+
+    @property
+    def integer_names(self) -> tuple:
+        """The variables among ``names`` that take whole numbers only (:data:`INTEGER_VARIABLES`)."""
+        return tuple(n for n in self.names if n in INTEGER_VARIABLES.get(self.design, ()))
+
+    @property
+    def continuous_names(self) -> tuple:
+        return tuple(n for n in self.names if n not in self.integer_names)
+
+    def integer_values(self) -> dict:
+        """Each integer variable's values within its bounds."""
+        return {
+            n: list(range(math.ceil(self.bounds[n][0]), math.floor(self.bounds[n][1]) + 1)) for n in self.integer_names
+        }
 
     @property
     def low(self) -> np.ndarray:
@@ -321,9 +351,9 @@ class Optimum:
     history: xr.Dataset
 
 
-def _initial_grid(problem: DesignProblem, points_per_variable) -> np.ndarray:
+def _initial_grid(low, high, points_per_variable) -> np.ndarray:
     counts = list(points_per_variable)
-    axes = [np.linspace(lo, hi, n) for lo, hi, n in zip(problem.low, problem.high, counts)]
+    axes = [np.linspace(lo, hi, n) for lo, hi, n in zip(low, high, counts)]
     mesh = np.meshgrid(*axes, indexing="ij")
     return np.column_stack([m.ravel() for m in mesh])
 
@@ -336,8 +366,9 @@ def default_initial_grid(n_variables: int) -> tuple:
 
 def default_budget(n_variables: int) -> int:
     """Simulations of a single-objective search where none are given: 20 for one variable (issue 20's must-show),
-    the initial grid and 39 more for several (60 for two)."""
-    return 20 if n_variables == 1 else int(np.prod(default_initial_grid(n_variables))) + 39
+    the initial grid and 39 more for several (60 for two).  ``n_variables`` counts the continuous ones: with integer
+    variables, this is the budget at each of their combinations."""
+    return 20 if n_variables <= 1 else int(np.prod(default_initial_grid(n_variables))) + 39
 
 
 class _BudgetSpent(Exception):
@@ -353,38 +384,56 @@ def optimise(
     progress: bool = False,
 ) -> Optimum:
     """The best design for one objective in at most ``budget`` simulations (see the module docstring); ``progress``
-    counts the simulations on stderr."""
+    counts the simulations on stderr.  With integer variables the continuous search runs at each combination of
+    their values, ``budget`` simulations each (one where no variable is continuous)."""
     evaluator = Evaluator(problem, (objective,), progress)
-    _search(evaluator, objective, budget, initial_grid, xatol)
+    values = problem.integer_values()
+    combinations = list(itertools.product(*values.values()))
+    if not problem.continuous_names:  # every combination, one batch
+        evaluator.stage = f"{objective}: every value"
+        evaluator(np.array(combinations, dtype=np.float64))
+    for combination in combinations if problem.continuous_names else ():
+        _search(evaluator, objective, budget, initial_grid, xatol, at=dict(zip(values, combination)))
     evaluator.done()
     return _optimum(evaluator, objective)
 
 
-def _search(evaluator: Evaluator, objective: str, budget: int, initial_grid=None, xatol: float = 1e-5):
-    """The initial grid, then Brent or Nelder-Mead, in at most ``budget`` new simulations of ``evaluator``."""
+def _search(evaluator: Evaluator, objective: str, budget: int, initial_grid=None, xatol: float = 1e-5, at=None):
+    """The initial grid, then Brent or Nelder-Mead, in at most ``budget`` new simulations of ``evaluator``, over the
+    continuous variables, the integer ones held at ``at`` (name -> value; None: every variable is continuous)."""
     from scipy.optimize import minimize, minimize_scalar
 
     problem = evaluator.problem
-    k = len(problem.names)
+    at = at or {}
+    free = np.array([n not in at for n in problem.names])
+    fixed = np.array([float(at.get(n, 0.0)) for n in problem.names])
+
+    def design(x):  # the continuous values x with the integer ones: a design in ``names`` order
+        full = np.tile(fixed, (len(x), 1))
+        full[:, free] = x
+        return full
+
+    k = int(free.sum())
     counts = tuple(initial_grid) if initial_grid is not None else default_initial_grid(k)
     if len(counts) != k or any(int(c) < 2 for c in counts):
         raise ValueError(f"initial_grid = {counts!r}: one count >= 2 per variable ({k})")
     if not (isinstance(budget, int) and budget >= int(np.prod(counts)) + 1):
         raise ValueError(f"budget = {budget!r}: must be an integer > the {int(np.prod(counts))} initial designs")
     limit = evaluator.n_evaluations + budget
-    low, high = problem.low, problem.high
-    evaluator.stage = f"{objective}: initial grid"
-    grid = _initial_grid(problem, counts)
-    scores = evaluator.scores(evaluator(grid), objective)
+    low, high = problem.low[free], problem.high[free]
+    where = "".join(f", {n} {v:g}" for n, v in at.items())
+    evaluator.stage = f"{objective}: initial grid{where}"
+    grid = _initial_grid(low, high, counts)
+    scores = evaluator.scores(evaluator(design(grid)), objective)
     best = grid[int(np.argmin(scores))]
-    evaluator.stage = f"{objective}: local"
+    evaluator.stage = f"{objective}: local{where}"
 
     def score(x):
-        x = np.clip(np.atleast_1d(x), low, high)
-        key = tuple(float(v) for v in x)
+        x = design(np.clip(np.atleast_1d(x), low, high)[None])
+        key = tuple(float(v) for v in x[0])
         if key not in evaluator._seen and evaluator.n_evaluations >= limit:
             raise _BudgetSpent
-        return float(evaluator.scores(evaluator(x[None]), objective)[0])
+        return float(evaluator.scores(evaluator(x), objective)[0])
 
     steps = (high - low) / (np.array(counts) - 1)
     try:
@@ -421,9 +470,10 @@ def _optimum(evaluator: Evaluator, objective: str) -> Optimum:
     i = int(np.argmin(scores))
     ok = scores[i] < INFEASIBLE_SCORE
     name = OBJECTIVES[objective][0]
+    integers = evaluator.problem.integer_names
     return Optimum(
         objective=objective,
-        x={n: rows[i][n] for n in evaluator.problem.names} if ok else None,
+        x={n: int(rows[i][n]) if n in integers else rows[i][n] for n in evaluator.problem.names} if ok else None,
         value=rows[i][name] if ok else math.nan,
         row=rows[i] if ok else None,
         n_evaluations=evaluator.n_evaluations,
@@ -504,6 +554,11 @@ def pareto_front(
         raise ValueError(f"objectives = {objectives!r}: must be two different objectives")
     if not (isinstance(population, int) and population >= 4 and isinstance(generations, int) and generations >= 1):
         raise ValueError(f"population = {population!r}, generations = {generations!r}: must be integers >= 4, >= 1")
+    if problem.integer_names:
+        raise ValueError(
+            f"bounds: {', '.join(problem.integer_names)} takes whole numbers, which the Pareto search does not: fix it "
+            "(and run a front per value), or use the single-objective search"
+        )
     evaluator = Evaluator(problem, objectives, progress)
     low, high = problem.low, problem.high
     anchor_budget = default_budget(len(low)) if anchor_budget is None else anchor_budget
@@ -519,7 +574,7 @@ def pareto_front(
 
     # The first population: the initial grid of :func:`optimise` (the box's corners are often on the front: the
     # four-spoke's slowest, cheapest angle is a bound), filled up with seeded uniform designs.
-    start = _initial_grid(problem, default_initial_grid(len(low)))[:population]
+    start = _initial_grid(low, high, default_initial_grid(len(low)))[:population]
     rng = np.random.default_rng(seed)
     start = np.vstack([start, low + rng.random((population - len(start), len(low))) * (high - low)])
     evaluator.stage = "nsga2"
