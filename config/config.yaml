@@ -216,3 +216,5 @@ uncertainty:             # bands from chi = 1.26 +- 0.14, eq. 1.5 (docs/design.m
 wheel_sweeps:            # your own wheels over the conditions, as rft sweep writes them (docs/outlines.md)
   sweeps:
     - {name: grousered_rim, wheel: {design: outline, file: data/wheels/grousered_rim.csv}, tread_width: 0.1, omega: [1.0, 2.0, 3.0, 4.0], mass: [5.0, 10.0, 20.0]}
+    # the 3D law with side slip (docs/rft3d.md), 4 mm segments: about 0.6 s a point
+    - {name: grousered_rim_3d, wheel: {design: grousered, radius: 0.1, n_grousers: 12, grouser_height: 0.01, grouser_thickness: 0.005, segment_length: 0.004}, tread_width: 0.1, omega: 2.0, mass: 10.0, model: rft3d, slip_angle_deg: [0.0, 10.0, 20.0]}

@@ -478,10 +478,7 @@ def _mesh_and_medium(sub, args, geometry):
     try:
         mu_int = RFT3D_MU if args.mu_int is None else args.mu_int
         mu_surf = mu_int if args.mu_surf is None else args.mu_surf
-        if args.density is None:
-            medium = Medium3D.matched(_medium(sub, args), mu_int, mu_surf)
-        else:
-            medium = Medium3D(mu_int, mu_surf, args.density)
+        medium = Medium3D.from_settings(mu_int, mu_surf, args.density, _medium(sub, args))
         mesh = _stl_mesh(sub, args, geometry) or extruded(
             geometry, args.tread_width, plate_thickness=args.plate_thickness
         )

@@ -281,6 +281,16 @@ def _semantic_problems(config: dict, schema: dict) -> list[str]:
                 )
         if section == "convergence":
             problems += _convergence_problems(body, config, schema)
+        if section == "wheel_sweeps":
+            for entry in body.get("sweeps", []):
+                if not isinstance(entry, dict) or entry.get("model", "rft2d") == "rft3d":
+                    continue
+                for key in ("slip_angle_deg", "plate_thickness"):
+                    if key in entry:
+                        problems.append(
+                            f"wheel_sweeps.sweeps[{entry.get('name')}].{key} = {entry[key]!r}: applies to model rft3d "
+                            "only (give model: rft3d, or drop it)"
+                        )
         for key in NAMED_ENTRIES.get(section, ()):
             names = [e.get("name") for e in body.get(key, []) if isinstance(e, dict)]
             repeated = sorted({n for n in names if names.count(n) > 1})

@@ -84,6 +84,16 @@ def test_matlab_style_grid_includes_stop_only_when_it_lands():
             "files' stem",
         ),
         (
+            lambda c: c["wheel_sweeps"]["sweeps"][0].update(slip_angle_deg=10.0),
+            "wheel_sweeps.sweeps[grousered_rim].slip_angle_deg = 10.0",
+            "applies to model rft3d only",
+        ),
+        (
+            lambda c: c["wheel_sweeps"]["sweeps"][1].update(slip_angle_deg=[0.0, 90.0]),
+            "wheel_sweeps.sweeps[1].slip_angle_deg[1] = 90.0",
+            "must be in (-90, 90)",
+        ),
+        (
             lambda c: c["slip_curves"]["designs"].append(dict(c["slip_curves"]["designs"][0])),
             "slip_curves.designs: names ['cylinder'] repeat",
             "files' stem",

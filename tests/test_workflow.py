@@ -89,7 +89,16 @@ TINY = {
                 "tread_width": 0.05,
                 "omega": [2.0, 3.0],
                 "mass": 3.0,
-            }
+            },
+            {
+                "name": "lobes_3d",
+                "wheel": {"design": "polar", "r": "0.1*(1 + 0.1*cos(6*phi))", "n_segments": 24},
+                "tread_width": 0.05,
+                "omega": 2.0,
+                "mass": 3.0,
+                "model": "rft3d",
+                "slip_angle_deg": [0.0, 15.0],
+            },
         ]
     },
 }
@@ -195,7 +204,31 @@ def test_wheel_sweeps_writes_your_wheels_cube(tiny_run):
     for name in ("v_avg", "power_avg", "status", "thesis_v_avg"):
         np.testing.assert_array_equal(cube[name].values, want[name].values, err_msg=name)
     summary = (tiny_run / "results/wheel_sweeps/summary.csv").read_text().splitlines()
-    assert summary[1].startswith("lobes,polar,omega 2,2,")
+    assert summary[1].startswith("lobes,polar,rft2d,omega 2,2,")
+    assert summary[2].startswith("lobes_3d,polar,rft3d,slip_angle 2,2,")
+
+
+def test_wheel_sweeps_under_the_3d_law_sweep_the_side_slip(tiny_run):
+    from rftcore.api.cubes import condition_cube
+    from rftcore.api.settings import Conditions, solver_from_config
+    from rftcore.model.media3d import Medium3D
+    from rftcore.model.mesh import extruded
+    from rftcore.model.outlines import polar
+
+    config = validate_config(dict(TINY), ROOT / "workflow/schemas/config.schema.yaml")
+    cube = xr.load_dataset(tiny_run / "results/wheel_sweeps/lobes_3d.nc")
+    assert cube["v_avg"].dims == ("slip_angle",) and cube.attrs["force_law"] == "rft3d"
+    np.testing.assert_allclose(cube["slip_angle_deg"].values, [0.0, 15.0], rtol=1e-14)
+    wheel = polar("0.1*(1 + 0.1*cos(6*phi))", 24)
+    s = config["rft3d"]
+    law = {"mesh": extruded(wheel, 0.05), "medium3d": Medium3D.from_settings(s["mu_int"], s["mu_surf"], s["density"])}
+    solver = replace(solver_from_config(config["solver"]), contact_smoothing=1e-4)
+    base = Conditions(omega=2.0, mass=3.0, width=0.05, gravity=config["gravity"])
+    want = condition_cube(wheel, base, solver, {"slip_angle": np.array([0.0, 15.0]) * np.pi / 180}, **law)
+    for name in ("v_avg", "power_avg", "fy_avg", "mz_avg", "status"):
+        np.testing.assert_array_equal(cube[name].values, want[name].values, err_msg=name)
+    assert float(cube["fy_avg"][1]) < 0 < float(cube["power_avg"][1])  # (the tiny run's short solver: not settled)
+    assert (tiny_run / "results/wheel_sweeps/lobes_3d.png").stat().st_size > 0
 
 
 def test_rerun_with_no_change_runs_nothing(tiny_run):

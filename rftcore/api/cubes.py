@@ -229,7 +229,7 @@ CONDITION_DIMENSIONS = {
     "gravity": ("m s-2", "gravitational acceleration"),
 }
 #: What the 3D law adds (``mesh=``): the axle's velocity at (v_x, v_x tan a, v_z), the wheel heading along x.
-SLIP_ANGLE = ("rad", "side-slip angle a of the axle's velocity from the heading")
+SLIP_ANGLE = ("rad", "side-slip angle of the axle's velocity")
 
 
 def condition_cube(

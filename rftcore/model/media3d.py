@@ -94,6 +94,14 @@ class Medium3D:
         return generic_response(0.0, 0.0, -1.0, 0.0, 0.0, -1.0, self.kernel_coefficients())[2]
 
     @classmethod
+    def from_settings(cls, mu_int: float, mu_surf: float, density: float | None, medium: Medium = GENERIC_SAND):
+        """The medium of a config section or the CLI's flags: ``density`` in kg/m^3, or None for :meth:`matched` to
+        the 2D ``medium``."""
+        if density is None:
+            return cls.matched(medium, float(mu_int), float(mu_surf))
+        return cls(float(mu_int), float(mu_surf), float(density))
+
+    @classmethod
     def matched(cls, medium: Medium = GENERIC_SAND, mu_int: float = 0.4, mu_surf: float = 0.4) -> "Medium3D":
         """The 3D medium whose horizontal plate, intruding straight down, meets the stress per depth of the 2D
         ``medium`` (alpha_z(beta = 0, gamma = pi/2) of eqs. 1.3-1.4): rho_c = alpha_z / (g xi_hat(mu) alpha_gen_z).

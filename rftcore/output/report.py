@@ -286,9 +286,17 @@ def sections(config: dict) -> list[tuple]:
                 "wheel_sweeps",
                 "Your own wheels over the conditions (beyond the thesis)",
                 "Each wheel of `wheel_sweeps.sweeps` (an outline file, a formula or a grousered rim) over its grids of "
-                "omega and mass, with the run's medium, gravity and solver; the cubes are `rft sweep`'s. See "
-                "`docs/outlines.md`.",
-                [(s["name"], f"{s['name']}: v and P against the first swept condition.") for s in ws["sweeps"]],
+                "omega and mass, with the run's medium, gravity and solver, or under the 3D law over side-slip angles "
+                "too (`model: rft3d`); the cubes are `rft sweep`'s. See `docs/outlines.md`.",
+                [
+                    (
+                        s["name"],
+                        f"{s['name']}: v and P"
+                        + (" and F_y" if s.get("model") == "rft3d" else "")
+                        + " against the first swept condition.",
+                    )
+                    for s in ws["sweeps"]
+                ],  # fmt: skip
                 [("summary.md", "Points, statuses and the ranges of v and P per wheel.")],
             )
         )

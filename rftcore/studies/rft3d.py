@@ -66,9 +66,7 @@ def products(config: dict) -> list[str]:
 def medium3d(config: dict) -> Medium3D:
     """The 3D medium of the section: given density, or matched to ``config["medium"]``."""
     s = config[FOLDER]
-    if s["density"] is None:
-        return Medium3D.matched(media.medium(config["medium"]), float(s["mu_int"]), float(s["mu_surf"]))
-    return Medium3D(float(s["mu_int"]), float(s["mu_surf"]), float(s["density"]))
+    return Medium3D.from_settings(s["mu_int"], s["mu_surf"], s["density"], media.medium(config["medium"]))
 
 
 def grousered_slip(config: dict) -> xr.Dataset:

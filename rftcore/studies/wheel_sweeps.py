@@ -5,7 +5,9 @@ Every entry of ``config["wheel_sweeps"]["sweeps"]`` names a wheel (any design of
 design), its tread width and grids of omega and mass (and optionally drawbar); the config's medium, gravity and
 solver settings apply. Each becomes ``<name>.nc`` (:func:`rftcore.api.cubes.condition_cube`: one dimension per
 condition with more than one value, failed points NaN with their status) and a figure ``<name>`` (v and P), and
-``summary.{csv,md}`` has a row per wheel. docs/outlines.md.
+``summary.{csv,md}`` has a row per wheel. docs/outlines.md.  An entry with ``model: rft3d`` runs each point under
+the 3D law (``rft sweep --model rft3d``): the wheel extruded over its tread width, the ``rft3d`` section's medium,
+and ``slip_angle_deg`` a grid of side-slip angles; its figure adds the lateral force (docs/rft3d.md).
 
 Config section::
 
@@ -16,6 +18,13 @@ Config section::
           tread_width: 0.1
           omega: [1.0, 2.0, 3.0, 4.0]
           mass: [5.0, 10.0, 20.0]
+        - name: grousered_rim_3d
+          wheel: {design: grousered, radius: 0.1, n_grousers: 12, grouser_height: 0.01, grouser_thickness: 0.005}
+          tread_width: 0.1
+          omega: 2.0
+          mass: 10.0
+          model: rft3d
+          slip_angle_deg: [0.0, 10.0, 20.0]
 """
 
 from __future__ import annotations
@@ -26,7 +35,10 @@ from rftcore.api.cubes import condition_cube
 from rftcore.api.settings import SOLID_CONTACT_SMOOTHING, Conditions, solver_from_config
 from rftcore.config import grid
 from rftcore.model import media, outlines
+from rftcore.model.media3d import Medium3D
+from rftcore.model.mesh import extruded
 from rftcore.model.status import Status, status_summary
+from rftcore.model.units import DEG
 from rftcore.output.figures.style import figure_files
 from rftcore.output.figures.wheel_sweeps import wheel_sweep_figure
 from rftcore.output.files import write_log, write_table
@@ -57,7 +69,16 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
         gravity=float(config["gravity"]),
         medium=media.medium(config["medium"]),
     )
-    return condition_cube(geometry, base, solver, grids, threads=threads)
+    law3d = {}
+    if (
+        entry.get("model", "rft2d") == "rft3d"
+    ):  # as rft sweep --model rft3d: free runs of the extruded wheel, exact averaging
+        s = config["rft3d"]
+        law3d["mesh"] = extruded(geometry, base.width, plate_thickness=entry.get("plate_thickness"))
+        law3d["medium3d"] = Medium3D.from_settings(s["mu_int"], s["mu_surf"], s["density"], base.medium)
+        grids["slip_angle"] = grid(entry.get("slip_angle_deg", 0.0)) * DEG
+        solver = replace(solver, averaging="exact")
+    return condition_cube(geometry, base, solver, grids, threads=threads, **law3d)
 
 
 def summary_row(name: str, cube) -> dict:
@@ -66,6 +87,7 @@ def summary_row(name: str, cube) -> dict:
     return {
         "name": name,
         "design": cube.attrs["design"],
+        "force_law": cube.attrs["force_law"],
         "dims": " x ".join(f"{d} {n}" for d, n in cube.sizes.items()),
         "points": int(ok.size),
         "ok": int(ok.sum()),

@@ -352,6 +352,7 @@ rule wheel_sweeps:
     params:
         section=lambda w: section_params("wheel_sweeps"),
         solver=lambda w: section_params("solver"),
+        medium3d=lambda w: rft3d_medium_params("wheel_sweeps", "sweeps"),
         medium=MEDIUM,
         gravity=config["gravity"],
         version=ENGINE_VERSION,

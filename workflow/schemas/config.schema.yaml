@@ -1238,6 +1238,7 @@ properties:
         description: the wheels, each a name (file names), its design (any wheel_design), tread width and grids.
         default:
           - {name: grousered_rim, wheel: {design: outline, file: data/wheels/grousered_rim.csv}, tread_width: 0.1, omega: [1.0, 2.0, 3.0, 4.0], mass: [5.0, 10.0, 20.0]}
+          - {name: grousered_rim_3d, wheel: {design: grousered, radius: 0.1, n_grousers: 12, grouser_height: 0.01, grouser_thickness: 0.005, segment_length: 0.004}, tread_width: 0.1, omega: 2.0, mass: 10.0, model: rft3d, slip_angle_deg: [0.0, 10.0, 20.0]}
         items:
           type: object
           additionalProperties: false
@@ -1263,5 +1264,21 @@ properties:
               minimum: 1
               description: >-
                 crossings per settled window (default solver.periods): a whole period of the wheel, e.g. 6 for six
-                lobes that are not exact copies (docs/outlines.md)
+                lobes that are not exact copies (docs/outlines.md); the 2D law's (rft3d averages whole tread periods)
+            model:
+              enum: [rft2d, rft3d]
+              default: rft2d
+              description: >-
+                force law: rft2d, the thesis' (default), or rft3d, the 3D law on the wheel extruded over tread_width,
+                in the rft3d section's medium (mu_int, mu_surf, density; docs/rft3d.md)
+            slip_angle_deg:
+              description: model rft3d only; side-slip angle(s) of the axle's velocity, deg (default 0)
+              type: [number, array]
+              minItems: 1
+              exclusiveMinimum: -90
+              exclusiveMaximum: 90
+              items: {type: number, exclusiveMinimum: -90, exclusiveMaximum: 90}
+            plate_thickness:
+              $ref: "#/$defs/positive_number"
+              description: model rft3d only; plate thickness of an open design (four-spoke, triangle), m
 required: []
