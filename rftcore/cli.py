@@ -34,7 +34,7 @@ from rftcore.api import interaction
 from rftcore.api import rft3d as rft3d_api
 from rftcore.api.cubes import condition_cube
 from rftcore.api.settings import SOLID_CONTACT_SMOOTHING, Conditions, SolverSettings
-from rftcore.api.simulation import simulate
+from rftcore.api.simulation import simulate, whole_period_crossings
 from rftcore.model import geometry as geo
 from rftcore.model import outlines
 from rftcore.model.expressions import parameter_names
@@ -347,7 +347,13 @@ def _add_condition_and_solver_arguments(sim, grids: bool = False):
         "--averaging", choices=("thesis", "exact"), default="thesis", help="period averaging (default thesis)"
     )
     s.add_argument("--crossings", type=_crossings, default=(3, 6), help="thesis mode: crossings U,V (default 3,6, A.1)")
-    s.add_argument("--periods", type=int, default=4, help="exact mode: intervals per window (default 4)")
+    s.add_argument(
+        "--periods",
+        type=_periods,
+        default=SolverSettings().periods,
+        help="exact mode: crossings per settled window (default 4); auto (simulate's and sweep's default): 4, and "
+        "where that fails over windows that are not whole periods of the wheel, the whole-period window",
+    )
     s.add_argument("--steady-rtol", type=float, default=1e-3, help="exact mode: periodicity tolerance (default 1e-3)")
     s.add_argument(
         "--contact-smoothing",
@@ -371,6 +377,19 @@ def _add_condition_and_solver_arguments(sim, grids: bool = False):
 
 #: ``rft slip-curve``'s slips where none are given: driving, from free rolling to nearly spinning in place.
 DEFAULT_SLIPS = "0:0.9:0.05"
+
+
+def _periods(text):
+    """--periods: a whole number >= 1, or auto (:func:`rftcore.api.simulation.whole_period_crossings`)."""
+    if text == "auto":
+        return text
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number >= 1 or auto")
+    return value
 
 
 def _range_values(text):
@@ -521,6 +540,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim = sub.add_parser("simulate", help="simulate one wheel at one condition and print the steady-state averages")
     _add_run_arguments(sim)
     _add_rft3d_arguments(sim)
+    sim.set_defaults(periods="auto")
     out = sim.add_argument_group("output")
     out.add_argument("--json", action="store_true", help="print the result as JSON")
     out.add_argument(
@@ -618,7 +638,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_design_arguments(swp)
     _add_condition_and_solver_arguments(swp, grids=True)
     _add_rft3d_arguments(swp, grid=True)
-    swp.set_defaults(averaging="exact")  # as the workflow's cubes: the settled average, the thesis window beside it
+    # as the workflow's cubes: the settled average, the thesis window beside it; whole periods where 4 are not
+    swp.set_defaults(averaging="exact", periods="auto")
     sw = swp.add_argument_group("output")
     sw.add_argument(
         "--output", "-o", required=True, metavar="FILE.nc", help="the cube (a .nc file in an existing folder)"
@@ -771,6 +792,8 @@ def _inputs(sub, args):
     """Geometry, conditions and solver settings from the shared flags (exit 2 naming the flag)."""
     _check_design_flags(sub, args)
     _check_angles(sub, args)
+    if args.periods == "auto" and args.command not in ("simulate", "sweep"):
+        sub.error("--periods auto: applies to simulate and sweep; give a whole number")
     # fields with two spellings: name the flag that was given
     geometry = _flagged_geometry(sub, args)
     given = {
@@ -796,7 +819,7 @@ def _inputs(sub, args):
         solver = SolverSettings(
             averaging=args.averaging,
             crossings=args.crossings,
-            periods=args.periods,
+            periods=SolverSettings().periods if args.periods == "auto" else args.periods,
             steady_rtol=args.steady_rtol,
             rtol=args.rtol,
             atol=args.atol,
@@ -836,6 +859,13 @@ def _simulate(sub, args) -> int:
         _check_output_path(sub, "--trajectory", args.trajectory, ".nc")
     geometry, conditions, solver = _inputs(sub, args)
     result = simulate(geometry, conditions, solver, trajectory=args.trajectory is not None)
+    widened = None
+    if args.periods == "auto" and result.status == Status.NO_STEADY_STATE:
+        widened = whole_period_crossings(geometry, conditions.omega, solver.periods, result.n_markers, result.t_reached)
+        if widened is not None:  # windows of whole periods of the wheel (docs/outlines.md)
+            result = simulate(
+                geometry, conditions, replace(solver, periods=widened), trajectory=result.trajectory is not None
+            )
     failed = None
     if args.trajectory is not None:
         try:
@@ -843,8 +873,14 @@ def _simulate(sub, args) -> int:
         except OSError as exc:  # after the checks, e.g. a full disk: the result is still printed
             failed = f"{sub.prog}: error: --trajectory: could not write {args.trajectory!r}: {exc}"
     _print_result(result, args.json)
+    if widened is not None:
+        print(
+            f"{sub.prog}: note: windows of {solver.periods} crossings are not whole periods of this wheel (its lobes "
+            f"are not exact copies); averaged over windows of {widened} (--periods auto)",
+            file=sys.stderr,
+        )
     hint = _periods_hint(geometry, solver, conditions.omega, result.status, result.n_markers, result.t_reached)
-    if hint:
+    if hint and args.periods != "auto":
         print(f"{sub.prog}: note: {hint}", file=sys.stderr)
     if failed:
         print(failed, file=sys.stderr)
@@ -855,19 +891,15 @@ def _simulate(sub, args) -> int:
 def _periods_hint(geometry, solver, omega, status, n_markers, t_reached) -> str | None:
     """Where the settled check failed over windows of --periods crossings that are not a whole number of the wheel's
     periods (several crossings per period: lobes that are not exact copies), the --periods that would be."""
-    if status != Status.NO_STEADY_STATE or not n_markers or geometry.symmetry == 0:
+    if status != Status.NO_STEADY_STATE:
         return None
-    if not (math.isfinite(t_reached) and t_reached > 0.0):
+    periods = whole_period_crossings(geometry, omega, solver.periods, n_markers, t_reached)
+    if periods is None:
         return None
-    period = 2.0 * math.pi / (omega * (geometry.symmetry or 1))  # the wheel repeats itself after this
-    per_period = max(1, round(n_markers * period / t_reached))
-    if solver.periods % per_period == 0:
-        return None
-    periods = per_period * math.ceil(solver.periods / per_period)
     return (
         f"no steady state over windows of --periods {solver.periods} crossings, but the wheel repeats itself only "
-        f"every {per_period} crossings (about {n_markers} in {t_reached:.3g} s, one period {period:.3g} s): "
-        f"windows that are not whole periods disagree; try --periods {periods}"
+        f"every few crossings (about {n_markers} in {t_reached:.3g} s): windows that are not whole periods "
+        f"disagree; try --periods {periods} (or --periods auto)"
     )
 
 
@@ -1513,8 +1545,16 @@ def _sweep(sub, args) -> int:
         solver = replace(solver, averaging="exact")
     given = {"omega": "--omega" if args.omega is not None else "--omega-deg-per-s"}
     try:
+        auto = args.periods == "auto" and not law3d
         cube = condition_cube(
-            geometry, conditions, solver, grids, threads=args.threads, progress=not args.quiet, **law3d
+            geometry,
+            conditions,
+            solver,
+            grids,
+            threads=args.threads,
+            progress=not args.quiet,
+            whole_periods=auto,
+            **law3d,
         )
     except ValueError as exc:
         _flag_error(sub, exc, given)
@@ -1525,8 +1565,16 @@ def _sweep(sub, args) -> int:
     codes = cube["status"].values
     dims = ", ".join(f"{d} {n}" for d, n in cube.sizes.items())
     print(f"wrote {args.output}: {dims}; {status_summary(codes)}")
-    # the 3D runs average whole tread periods, never windows of --periods crossings: nothing to hint there
-    failed = zip(*np.nonzero(codes == Status.NO_STEADY_STATE)) if not law3d else ()
+    if auto and np.any(cube["periods"].values != solver.periods):
+        widened = cube["periods"].values != solver.periods
+        print(
+            f"{sub.prog}: note: {int(widened.sum())} of {widened.size} points averaged over windows of "
+            f"{', '.join(map(str, np.unique(cube['periods'].values[widened])))} crossings, whole periods of this wheel "
+            f"where {solver.periods} are not (--periods auto; the cube's variable periods)",
+            file=sys.stderr,
+        )
+    # the 3D runs average whole tread periods, never windows of --periods crossings; auto has widened the windows
+    failed = zip(*np.nonzero(codes == Status.NO_STEADY_STATE)) if not (law3d or auto) else ()
     for index in failed:  # the first failed point that a window explains
         point = cube.isel(dict(zip(cube["status"].dims, index)))
         hint = _periods_hint(

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import xarray as xr
 
 import rftcore.cli as cli
 from rftcore.api import interaction
@@ -212,13 +213,24 @@ def test_no_steady_state_over_windows_that_are_not_whole_periods_names_the_perio
     rim = uneven_six_lobed_rim(tmp_path / "rim.csv")
     argv = ["simulate", "outline", "--file", str(rim), "--tread-width", "0.05", "--mass", "3"]
     argv += ["--omega", "2", "--gravity", "3.71", "--averaging", "exact"]
-    assert main(argv) == 1
+    assert main([*argv, "--periods", "4"]) == 1
     err = capsys.readouterr().err
-    assert "no steady state over windows of --periods 4 crossings" in err and err.rstrip().endswith("--periods 6")
-    assert main([*argv, "--periods", "6"]) == 0  # the hint's window: whole turns, and the run settles
-    assert "note" not in capsys.readouterr().err
+    assert "no steady state over windows of --periods 4 crossings" in err and "try --periods 6" in err
+    assert main([*argv, "--periods", "6", "--json"]) == 0  # the hint's window: whole turns, and the run settles
+    out, err = capsys.readouterr()
+    assert "note" not in err
     sweep = ["sweep", *argv[1:-2], "--output", str(tmp_path / "rim.nc"), "--quiet"]  # rft sweep says it too
-    assert main(sweep) == 1 and capsys.readouterr().err.rstrip().endswith("try --periods 6")
+    assert main([*sweep, "--periods", "4"]) == 1 and "try --periods 6" in capsys.readouterr().err
+    # --periods auto, simulate's and sweep's default: the whole-period window where 4 crossings are not
+    assert main([*argv, "--json"]) == 0
+    auto, err = capsys.readouterr()
+    assert json.loads(auto) == json.loads(out) and "averaged over windows of 6 (--periods auto)" in err
+    assert main(sweep) == 0 and "1 of 1 points averaged over windows of 6 crossings" in capsys.readouterr().err
+    with xr.open_dataset(tmp_path / "rim.nc") as cube:
+        assert cube["periods"].values.tolist() == [6] and float(cube["v_avg"][0]) == json.loads(out)["v_avg"]
+    with pytest.raises(SystemExit) as exc:  # a whole number where the retry is not made
+        main(["animate", *argv[1:], "--periods", "auto", "--output", str(tmp_path / "a.gif")])
+    assert exc.value.code == 2 and "--periods auto: applies to simulate and sweep" in capsys.readouterr().err
 
 
 def test_sweep_grids_may_start_negative():

@@ -84,6 +84,11 @@ def test_matlab_style_grid_includes_stop_only_when_it_lands():
             "files' stem",
         ),
         (
+            lambda c: c["wheel_sweeps"]["sweeps"][0].update(periods="sometimes"),
+            "wheel_sweeps.sweeps[0].periods = 'sometimes'",
+            "auto",
+        ),
+        (
             lambda c: c["wheel_sweeps"]["sweeps"][0].update(slip_angle_deg=10.0),
             "wheel_sweeps.sweeps[grousered_rim].slip_angle_deg = 10.0",
             "applies to model rft3d only",

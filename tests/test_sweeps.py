@@ -196,11 +196,34 @@ def test_a_wheel_sweep_entry_sets_its_own_window(tmp_path):
     rim = uneven_six_lobed_rim(tmp_path / "rim.csv")  # repeats itself every 6 crossings, not every 4
     entry = {"name": "rim", "wheel": {"design": "outline", "file": str(rim)}, "tread_width": 0.05}
     entry |= {"omega": 2.0, "mass": 3.0}
-    statuses = {}
-    for periods in (None, 6):
+    statuses, cubes = {}, {}
+    for periods in (4, 6, None):  # None: the default, auto
         e = entry if periods is None else {**entry, "periods": periods}
         config = validate_config({"gravity": 3.71, "wheel_sweeps": {"sweeps": [e]}}, SCHEMA)
         cube = wheel_sweeps.sweep_cube(config["wheel_sweeps"]["sweeps"][0], config)
-        statuses[periods] = Status(int(cube["status"].values[0]))
+        statuses[periods], cubes[periods] = Status(int(cube["status"].values[0])), cube
         assert json.loads(cube.attrs["solver_json"])["periods"] == (periods or 4)
-    assert statuses == {None: Status.NO_STEADY_STATE, 6: Status.OK}
+    assert statuses == {4: Status.NO_STEADY_STATE, 6: Status.OK, None: Status.OK}
+    assert cubes[None]["periods"].values.tolist() == [6] and "periods" not in cubes[6]
+    for name in ("v_avg", "power_avg", "thesis_v_avg", "n_rhs"):  # auto's second run is the run with 6, bit for bit
+        np.testing.assert_array_equal(cubes[None][name].values, cubes[6][name].values, err_msg=name)
+
+
+def test_whole_periods_leave_a_wheel_whose_lobes_are_copies_alone():
+    """A four-spoke (symmetry 4: one crossing per period) and a round wheel: nothing is run again, the numbers are
+    those without the option, and every point's window is solver.periods."""
+    from rftcore import cylinder, four_spoke
+    from rftcore.api.cubes import condition_cube
+    from rftcore.api.settings import Conditions, SolverSettings
+    from rftcore.api.simulation import whole_period_crossings
+
+    solver = SolverSettings(averaging="exact", contact_smoothing=1e-4)
+    base = Conditions(omega=3.0, mass=20.0, width=0.05)
+    for wheel in (four_spoke(150 * math.pi / 180, 0.25, segments_per_bar=10), cylinder(0.2, n_segments=60)):
+        plain = condition_cube(wheel, base, solver, {"omega": [1.0, 3.0]})
+        auto = condition_cube(wheel, base, solver, {"omega": [1.0, 3.0]}, whole_periods=True)
+        assert auto["periods"].values.tolist() == [4, 4]
+        xr.testing.assert_identical(auto.drop_vars("periods"), plain)
+    assert whole_period_crossings(cylinder(0.2), 1.0, 4, 40, 10.0) is None  # round: no period to span
+    assert whole_period_crossings(four_spoke(2.6, 0.25), 1.0, 4, 12, 3 * 2 * math.pi) is None  # 1 per period
+    assert whole_period_crossings(four_spoke(2.6, 0.25), 1.0, 4, 0, 10.0) is None  # no crossings: cannot tell

@@ -21,7 +21,7 @@ import xarray as xr
 from rftcore.api import rft3d
 from rftcore.api.rft3d import slip_tangent
 from rftcore.api.settings import Conditions, SolverSettings
-from rftcore.api.simulation import FIELD_ATTRS, sweep
+from rftcore.api.simulation import FIELD_ATTRS, sweep, whole_period_crossings
 from rftcore.model.geometry import four_spoke, superball, triangle_wheel
 from rftcore.model.media import medium, medium_json
 from rftcore.model.media3d import Medium3D
@@ -241,6 +241,7 @@ def condition_cube(
     progress: bool = False,
     mesh=None,
     medium3d=None,
+    whole_periods: bool = False,
 ) -> xr.Dataset:
     """One wheel, any design, over a grid of conditions: ``grids`` maps names of :data:`CONDITION_DIMENSIONS` to
     1-D arrays (SI; their Cartesian product in C order, one batched :func:`sweep`), the rest from ``conditions``.
@@ -248,7 +249,10 @@ def condition_cube(
     ``mesh`` None runs the 2D law on ``geometry``; a :class:`rftcore.model.mesh.WheelMesh` (the design's, e.g.
     ``mesh.extruded(geometry, width)``) runs each point under the 3D law in ``medium3d``
     (:func:`rftcore.api.rft3d.sweep`; None: :meth:`Medium3D.matched`), and ``grids`` may then hold ``slip_angle``
-    (rad, :data:`SLIP_ANGLE`; default 0).
+    (rad, :data:`SLIP_ANGLE`; default 0).  ``whole_periods`` (2D law) runs again each point that ended
+    ``NO_STEADY_STATE`` over windows of ``solver.periods`` crossings that are not whole periods of the wheel, with
+    the window that is (:func:`rftcore.api.simulation.whole_period_crossings`), and adds the variable ``periods``
+    (the crossings per window of each point).
 
     A Dataset with one dimension per grid of more than one value, in ``grids`` order (a grid of one value sets
     that condition; where none has more, the first grid stays a dimension); every field with units and long
@@ -281,6 +285,8 @@ def condition_cube(
     conds = [replace(conditions, **{n: v for n, v in p.items() if n != "slip_angle"}) for p in points]
     if mesh is None:
         flat = sweep(geometry, conds, solver, threads=threads, progress=progress, as_dataset=True)
+        if whole_periods:
+            flat = _whole_period_windows(geometry, conds, solver, flat, threads)
     else:
         angles = [p.get("slip_angle", slip_angle) for p in points]
         flat = rft3d.sweep(
@@ -332,6 +338,29 @@ def condition_cube(
             outer_radius_m=float(mesh.outer_radius),
         )
     return cube
+
+
+def _whole_period_windows(geometry, conds, solver, flat: xr.Dataset, threads: int) -> xr.Dataset:
+    """``flat`` with its points that failed over windows that are not whole periods run again over whole periods
+    (:func:`condition_cube`'s ``whole_periods``), and their windows in ``periods``."""
+    widen = {}
+    for i in np.flatnonzero(flat["status"].values == Status.NO_STEADY_STATE):
+        k = whole_period_crossings(
+            geometry, conds[i].omega, solver.periods, int(flat["n_markers"][i]), float(flat["t_reached"][i])
+        )
+        if k is not None:
+            widen.setdefault(k, []).append(int(i))
+    periods = np.full(len(conds), solver.periods, dtype=np.int64)
+    flat = flat.copy(deep=True)
+    for k, points in sorted(widen.items()):
+        again = sweep(
+            geometry, [conds[i] for i in points], replace(solver, periods=k), threads=threads, as_dataset=True
+        )
+        for name in flat.data_vars:
+            flat[name].values[points] = again[name].values
+        periods[points] = k
+    flat["periods"] = ("point", periods, {"units": "1", "long_name": "crossings per settled window (whole periods)"})
+    return flat
 
 
 def design_geometry(design: str, parameters: dict):

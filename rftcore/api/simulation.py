@@ -10,6 +10,7 @@ TypeError naming it and the type expected.
 
 from __future__ import annotations
 
+import math
 import reprlib
 import sys
 import threading
@@ -211,6 +212,24 @@ def sweep(
     result["slip"], result["cost_of_transport"] = derived(out, geoms, conds)
     result = {k: result[k] for k in SWEEP_FIELDS}
     return point_dataset(result, solver) if as_dataset else result
+
+
+def whole_period_crossings(geometry: WheelGeometry, omega: float, periods: int, n_markers, t_reached) -> int | None:
+    """The crossings per settled window (exact mode) that span whole periods of the wheel where ``periods`` do not.
+
+    A wheel that repeats itself only every m > 1 upward v_z crossings (lobes that are not exact copies: an
+    asymmetric scan, a hand-drawn outline) has successive windows of ``periods`` crossings that cover different
+    parts of its period unless m divides ``periods``; they then disagree and the point ends ``NO_STEADY_STATE``
+    (docs/outlines.md).  m is read from the run (``n_markers`` crossings in ``t_reached`` s) against the wheel's
+    period 2 pi / (omega symmetry).  Returns the smallest multiple of m >= ``periods``, or None where ``periods``
+    already spans whole periods or the run cannot tell (a round wheel, no crossings)."""
+    if not n_markers or geometry.symmetry == 0 or not (math.isfinite(t_reached) and t_reached > 0.0):
+        return None
+    period = 2.0 * math.pi / (omega * (geometry.symmetry or 1))
+    per_period = max(1, round(n_markers * period / t_reached))
+    if periods % per_period == 0:
+        return None
+    return per_period * math.ceil(periods / per_period)
 
 
 def simulate(

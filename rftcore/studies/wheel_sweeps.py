@@ -59,8 +59,10 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
     geometry = outlines.design_geometry(entry["wheel"], where)
     solver = solver_from_config(config["solver"])
     smoothing = entry.get("contact_smoothing", SOLID_CONTACT_SMOOTHING if geometry.solid else 0.0)
-    periods = int(entry.get("periods", solver.periods))  # a whole period of the wheel (docs/outlines.md)
-    solver = replace(solver, contact_smoothing=float(smoothing), periods=periods).validate()
+    periods = entry.get("periods", "auto")  # auto: whole periods of the wheel where solver.periods are not
+    solver = replace(solver, contact_smoothing=float(smoothing)).validate()
+    if periods != "auto":
+        solver = replace(solver, periods=int(periods)).validate()
     grids = {"omega": grid(entry["omega"]), "mass": grid(entry["mass"]), "drawbar": grid(entry.get("drawbar", 0.0))}
     base = Conditions(
         omega=float(grids["omega"][0]),
@@ -78,7 +80,7 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
         law3d["medium3d"] = Medium3D.from_settings(s["mu_int"], s["mu_surf"], s["density"], base.medium)
         grids["slip_angle"] = grid(entry.get("slip_angle_deg", 0.0)) * DEG
         solver = replace(solver, averaging="exact")
-    return condition_cube(geometry, base, solver, grids, threads=threads, **law3d)
+    return condition_cube(geometry, base, solver, grids, threads=threads, whole_periods=periods == "auto", **law3d)
 
 
 def summary_row(name: str, cube) -> dict:

@@ -1260,11 +1260,14 @@ properties:
               minimum: 0
               description: contact ramp, m/s (default 1e-4 for a solid wheel, as rft simulate; 0 the thesis' step)
             periods:
-              type: integer
+              type: [integer, string]
               minimum: 1
+              pattern: "^auto$"
+              default: auto
               description: >-
-                crossings per settled window (default solver.periods): a whole period of the wheel, e.g. 6 for six
-                lobes that are not exact copies (docs/outlines.md); the 2D law's (rft3d averages whole tread periods)
+                crossings per settled window: a whole number, or auto (default): solver.periods, and where that fails
+                over windows that are not whole periods of the wheel (six lobes that are not exact copies), the
+                whole-period window, as rft sweep (docs/outlines.md); the 2D law's (rft3d averages whole tread periods)
             model:
               enum: [rft2d, rft3d]
               default: rft2d
