@@ -491,13 +491,18 @@ def _check_model_flags(sub, args):
             sub.error(f"{_flag_name(sub, dest)}: applies to --model rft3d only")
 
 
+def _medium3d(sub, args) -> Medium3D:
+    """The 3D medium from the flags (ValueError naming the field)."""
+    mu_int = RFT3D_MU if args.mu_int is None else args.mu_int
+    mu_surf = mu_int if args.mu_surf is None else args.mu_surf
+    return Medium3D.from_settings(mu_int, mu_surf, args.density, _medium(sub, args))
+
+
 def _mesh_and_medium(sub, args, geometry):
     """The design's mesh and the 3D medium from the flags (exit 2 naming the flag)."""
     given = {"width": _spelling(args, "tread_width", "--tread-width")}
     try:
-        mu_int = RFT3D_MU if args.mu_int is None else args.mu_int
-        mu_surf = mu_int if args.mu_surf is None else args.mu_surf
-        medium = Medium3D.from_settings(mu_int, mu_surf, args.density, _medium(sub, args))
+        medium = _medium3d(sub, args)
         mesh = _stl_mesh(sub, args, geometry) or extruded(
             geometry, args.tread_width, plate_thickness=args.plate_thickness
         )
@@ -1215,6 +1220,7 @@ def _add_optimise_parser(sub):
         "exact, as in the workflow's cubes. A design whose status is not ok is infeasible.",
     )
     _add_run_arguments(opt)
+    _add_rft3d_arguments(opt)
     opt.set_defaults(averaging="exact")
     o = opt.add_argument_group("optimisation")
     o.add_argument("--objective", choices=tuple(dopt.OBJECTIVES), default="v", help="what to optimise (default v)")
@@ -1366,6 +1372,17 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
         sub.error(f"--pareto {args.pareto}: must differ from --objective {args.objective}")
     if args.bands and args.pareto is not None:
         sub.error("--bands: applies to one objective, not to a --pareto front")
+    _check_model_flags(sub, args)
+    law3d = {}
+    if args.model == "rft3d":  # each design extruded and run under the 3D law (docs/design.md)
+        if args.bands:
+            sub.error("--bands: the scale-factor nodes are the 2D sand's (eq. 1.5); not with --model rft3d")
+        angle = _slip_angle(sub, args) * DEG
+        try:
+            law3d = dict(force_law="rft3d", medium3d=_medium3d(sub, args), slip_angle=angle)
+        except ValueError as exc:
+            _flag_error(sub, exc)
+        law3d["plate_thickness"] = args.plate_thickness
     try:
         problem = dopt.DesignProblem(
             args.design,
@@ -1377,10 +1394,12 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
             slip_bounds=args.slip_bounds,
             drawbar_slip=args.drawbar_slip,
             threads=args.threads,
+            **law3d,
         ).validate()
     except ValueError as exc:
         message = str(exc)
-        flag = next((f for f in ("max_sinkage", "slip_bounds", "drawbar_slip") if message.startswith(f)), "bounds")
+        named = ("max_sinkage", "slip_bounds", "drawbar_slip", "plate_thickness")
+        flag = next((f for f in named if message.startswith(f)), "bounds")
         sub.error(f"--{flag.replace('_', '-')}: {message}")
     if args.pareto is not None and problem.integer_names:
         sub.error(

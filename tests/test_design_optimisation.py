@@ -359,6 +359,65 @@ def test_cli_optimises_the_number_of_grousers(capsys):
     assert code == 0 and doc["x"] == found.x and doc["value"] == found.value and doc["n_evaluations"] == 7
 
 
+def test_designs_under_the_3d_law_are_the_3d_runs_of_their_extruded_wheels():
+    from rftcore.api import rft3d
+    from rftcore.model.media3d import Medium3D
+    from rftcore.model.mesh import extruded
+    from rftcore.model.outlines import grousered
+
+    medium = Medium3D(0.4, 0.3, 2000.0)
+    solver = SolverSettings(averaging="exact", exact_turns=4)
+    fixed = {"grouser_thickness": 0.005, "segment_length": 0.006}
+    conditions = Conditions(omega=2.0, mass=5.0, width=0.05, gravity=3.71)
+    law = dict(force_law="rft3d", medium3d=medium, slip_angle=0.15)
+    problem = DesignProblem("grousered", {"grouser_height": (0.004, 0.02)}, conditions, fixed, solver, threads=2, **law)
+    rows = Evaluator(problem, ("cost_of_transport",))([[0.006], [0.012]])
+    for row, height in zip(rows, (0.006, 0.012)):
+        mesh = extruded(grousered(0.1, 12, height, thickness=0.005, segment_length=0.006), 0.05)
+        ref = rft3d.simulate(mesh, conditions, solver, medium=medium, slip_angle=0.15)
+        assert row["status"] == ref["status"].name.lower() and row["v_avg"] == ref["v_avg"]
+        assert row["cost_of_transport"] == ref["power_avg"] / (5.0 * 3.71 * ref["v_avg"])
+        assert row["sinkage_avg"] == mesh.outer_radius - ref["axle_height_avg"]
+    pull = Evaluator(problem, ("drawbar_pull",))([[0.012]])[0]
+    q = rft3d.slip_curve(mesh, [0.2], 5.0, omega=2.0, gravity=3.71, phase_average=8, medium=medium, slip_angle=0.15)
+    assert pull["drawbar_pull"] == q["drawbar_pull"][0] and pull["feasible"]
+    plain = Evaluator(replace(problem, force_law="rft2d"), ("cost_of_transport",))([[0.012]])[0]
+    assert plain["v_avg"] != rows[1]["v_avg"]  # the 2D law's run is another one
+    for bad, message in (
+        (dict(force_law="rft4d"), "force_law = 'rft4d': must be rft2d or rft3d"),
+        (dict(slip_angle=1.6), "slip_angle"),
+    ):
+        with pytest.raises(ValueError, match=re.escape(message)):
+            replace(problem, **bad).validate()
+    with pytest.raises(ValueError, match="plate_thickness = None"):
+        DesignProblem("four-spoke", {"bend_angle": THETA}, conditions, force_law="rft3d").validate()
+
+
+def test_cli_optimise_under_the_3d_law_matches_the_api(capsys):
+    import json
+
+    from rftcore.model.media3d import Medium3D
+
+    flags = ("--radius", "0.1", "--grousers", "12", "--grouser-thickness", "0.005", "--segment-length", "0.006")
+    run = ("--omega", "2", "--mass", "5", "--tread-width", "0.05", "--gravity", "3.71", "--duration", str(4 * math.pi))
+    law = ("--model", "rft3d", "--slip-angle-deg", "10", "--mu-int", "0.4", "--mu-surf", "0.3", "--density", "2000")
+    bounds = ("--bounds", "grouser_height=0.004:0.02", "--budget", "9")
+    code, out, _ = run_cli(capsys, "optimise", "grousered", *flags, *run, *law, *bounds, "--quiet", "--json")
+    problem = DesignProblem(
+        "grousered", {"grouser_height": (0.004, 0.02)}, Conditions(omega=2.0, mass=5.0, width=0.05, gravity=3.71),
+        {"grouser_thickness": 0.005, "segment_length": 0.006},
+        SolverSettings(averaging="exact", duration=4 * math.pi, contact_smoothing=1e-4),
+        force_law="rft3d", medium3d=Medium3D(0.4, 0.3, 2000.0), slip_angle=10 * DEG,
+    )  # fmt: skip
+    found = optimise(problem, "v", 9)
+    doc = json.loads(out)
+    assert code == 0 and doc["x"] == found.x and doc["value"] == found.value
+    code, _, err = run_cli(capsys, "optimise", "grousered", *flags, *run, *law, *bounds, "--bands")
+    assert code == 2 and "--bands: the scale-factor nodes are the 2D sand's" in err
+    code, _, err = run_cli(capsys, "optimise", "grousered", *flags, *run, *bounds, "--slip-angle-deg", "10")
+    assert code == 2 and "--slip-angle-deg: applies to --model rft3d only" in err
+
+
 def test_optimum_bands_search_at_each_chi_node():
     from rftcore.analysis.uncertainty import optimum_bands, zeta_factors
 

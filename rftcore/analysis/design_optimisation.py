@@ -14,6 +14,10 @@ infeasible: it never wins and never raises.
   exhaustively: the continuous search runs at each of its values in the bounds.
 - :func:`pareto_front`: two objectives (v against P or cost of transport) with pymoo's NSGA-II, seeded; the front
   is the non-dominated set of every feasible design evaluated.
+
+``force_law="rft3d"`` evaluates each design under the 3D law instead (docs/rft3d.md): the wheel extruded over the
+tread width, a free run of :func:`rftcore.api.rft3d.simulate` at the side-slip angle (the drawbar pull from
+:func:`rftcore.api.rft3d.slip_curve`); its ``sinkage_avg`` is the axle's mean sinkage R_out - axle height.
 """
 
 from __future__ import annotations
@@ -21,17 +25,20 @@ from __future__ import annotations
 import itertools
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import xarray as xr
 
+from rftcore.api import rft3d
 from rftcore.api.cubes import SweepSpec, design_geometry
 from rftcore.api.interaction import EquilibriumStatus, slip_curve
 from rftcore.api.settings import Conditions, SolverSettings
-from rftcore.api.simulation import sweep
+from rftcore.api.simulation import parallel_map, sweep
 from rftcore.model import media
 from rftcore.model.expressions import parameter_names
+from rftcore.model.media3d import Medium3D
+from rftcore.model.mesh import extruded
 from rftcore.model.outlines import grousered, polar
 from rftcore.model.status import Status
 
@@ -93,7 +100,9 @@ class DesignProblem:
 
     Constraints: ``max_sinkage`` (m, on ``sinkage_avg``; on the equilibrium sinkage for the drawbar pull),
     ``slip_bounds`` (low, high) on the steady slip.  ``drawbar_slip`` is the slip at which the drawbar pull
-    objective is read (quasi-static, ``phase_average`` phases of one tread period).
+    objective is read (quasi-static, ``phase_average`` phases of one tread period).  ``force_law`` "rft3d" evaluates
+    under the 3D law in ``medium3d`` (None: :meth:`Medium3D.matched` to the conditions' medium) at ``slip_angle``
+    (rad), open designs as plates ``plate_thickness`` thick (the module docstring).
     """
 
     design: str
@@ -106,6 +115,10 @@ class DesignProblem:
     drawbar_slip: float = 0.2
     phase_average: int = 8
     threads: int = 1
+    force_law: str = "rft2d"
+    medium3d: Medium3D | None = None
+    slip_angle: float = 0.0
+    plate_thickness: float | None = None
 
     def validate(self):
         if self.design not in DESIGNS:
@@ -145,7 +158,21 @@ class DesignProblem:
                 raise ValueError(f"slip_bounds = {self.slip_bounds!r}: must be two finite numbers, low < high")
         if not (math.isfinite(self.drawbar_slip) and -1.0 < self.drawbar_slip < 1.0):
             raise ValueError(f"drawbar_slip = {self.drawbar_slip!r}: must be in (-1, 1)")
+        if self.force_law not in ("rft2d", "rft3d"):
+            raise ValueError(f"force_law = {self.force_law!r}: must be rft2d or rft3d")
+        if self.force_law == "rft3d":
+            rft3d.slip_tangent(float(self.slip_angle))
+            if self.design in ("four-spoke", "triangle") and self.plate_thickness is None:
+                raise ValueError(
+                    f"plate_thickness = None: the 3D law loads a {self.design}'s bars as plates; give their "
+                    "thickness (m)"
+                )
         return self
+
+    @property
+    def law3d_medium(self) -> Medium3D:
+        """The 3D law's medium of the problem (``force_law`` "rft3d")."""
+        return Medium3D.matched(self.conditions.medium) if self.medium3d is None else self.medium3d
 
     @property
     def variables(self) -> dict:
@@ -280,7 +307,9 @@ class Evaluator:
             except ValueError as exc:  # r <= 0 somewhere, grousers wider than their pitch: no wheel, infeasible
                 row.update(status="no_geometry", feasible=False, reason=str(exc))
         built = [row for row in rows if "status" not in row]
-        if "drawbar_pull" in self.objectives:
+        if p.force_law == "rft3d":
+            self._simulate3d(built, geometries)
+        elif "drawbar_pull" in self.objectives:
             for row, g in zip(built, geometries):
                 q = slip_curve(
                     g,
@@ -306,6 +335,44 @@ class Evaluator:
         for row in built:
             row["feasible"] = bool(row["status"] == "ok" and self._within_constraints(row))
         return rows
+
+    def _simulate3d(self, built, geometries):
+        """The rows of ``built`` under the 3D law (the module docstring); a wheel the mesh cannot be made of (an
+        outline not star-shaped about the axle) is infeasible."""
+        p, c = self.problem, self.problem.conditions
+        meshes = []
+        for row, g in zip(built, geometries):
+            try:
+                meshes.append(extruded(g, c.width, plate_thickness=p.plate_thickness))
+            except ValueError as exc:
+                meshes.append(None)
+                row.update(status="no_geometry", reason=str(exc))
+        law = dict(medium=p.law3d_medium, slip_angle=p.slip_angle)
+        solver = replace(p.solver, averaging="exact")  # as rft simulate --model rft3d: whole tread periods
+        for row, mesh in zip(built, meshes):
+            if mesh is None:
+                continue
+            if "drawbar_pull" in self.objectives:
+                q = rft3d.slip_curve(
+                    mesh, [p.drawbar_slip], c.mass, omega=c.omega, spring_mass=c.spring_mass, gravity=c.gravity,
+                    phase_average=p.phase_average, **law,
+                )  # fmt: skip
+                row.update(drawbar_pull=float(q["drawbar_pull"][0]), sinkage_avg=float(q["sinkage"][0]))
+                row["slip"] = p.drawbar_slip
+                row["status"] = "ok" if q["status"][0] == EquilibriumStatus.OK else "no_equilibrium"
+        if "drawbar_pull" in self.objectives:
+            return
+        runs = parallel_map(
+            lambda mesh: rft3d.simulate(mesh, c, solver, **law) if mesh is not None else None, meshes, p.threads
+        )
+        load = (c.mass - c.spring_mass) * c.gravity
+        for row, mesh, r in zip(built, meshes, runs):
+            if r is None:
+                continue
+            v, power = r["v_avg"], r["power_avg"]
+            row.update(v_avg=v, power_avg=power, slip=r["slip"], sinkage_avg=mesh.outer_radius - r["axle_height_avg"])
+            row["cost_of_transport"] = power / (load * v) if v > 0 else math.nan
+            row["status"] = r["status"].name.lower()
 
     def _within_constraints(self, row) -> bool:
         p = self.problem
