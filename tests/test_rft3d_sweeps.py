@@ -189,3 +189,15 @@ def test_cli_dynamic_slip_curve_under_the_3d_law(capsys):
     )
     np.testing.assert_array_equal(np.array(dyn["slip"], dtype=float), ref["slip"])
     np.testing.assert_array_equal(np.array(dyn["lateral_force"], dtype=float), ref["lateral_force"])
+
+
+def test_condition_cube_matches_the_3d_medium_to_the_conditions_sand():
+    from dataclasses import replace
+
+    from rftcore.model.media import medium
+
+    mars = replace(CONDITIONS, medium=medium("mars_mms"))
+    cube = condition_cube(four_spoke(BEND, 0.1, segments_per_bar=4), mars, SOLVER, {"slip_angle": [0.1]}, mesh=MESH)
+    want = Medium3D.matched(mars.medium)
+    assert cube.attrs["medium"] == want.name and cube.attrs["density_kg_m3"] == want.density
+    assert float(cube["v_avg"][0]) == alone(mars, 0.1, medium=want)["v_avg"]

@@ -248,11 +248,11 @@ def condition_cube(
 
     ``mesh`` None runs the 2D law on ``geometry``; a :class:`rftcore.model.mesh.WheelMesh` (the design's, e.g.
     ``mesh.extruded(geometry, width)``) runs each point under the 3D law in ``medium3d``
-    (:func:`rftcore.api.rft3d.sweep`; None: :meth:`Medium3D.matched`), and ``grids`` may then hold ``slip_angle``
-    (rad, :data:`SLIP_ANGLE`; default 0).  ``whole_periods`` (2D law) runs again each point that ended
-    ``NO_STEADY_STATE`` over windows of ``solver.periods`` crossings that are not whole periods of the wheel, with
-    the window that is (:func:`rftcore.api.simulation.whole_period_crossings`), and adds the variable ``periods``
-    (the crossings per window of each point).
+    (:func:`rftcore.api.rft3d.sweep`; None: :meth:`Medium3D.matched` to ``conditions.medium``), and ``grids`` may
+    then hold ``slip_angle`` (rad, :data:`SLIP_ANGLE`; default 0).  ``whole_periods`` (2D law) runs again each
+    point that ended ``NO_STEADY_STATE`` over windows of ``solver.periods`` crossings that are not whole periods of
+    the wheel, with the window that is (:func:`rftcore.api.simulation.whole_period_crossings`), and adds the
+    variable ``periods`` (the crossings per window of each point).
 
     A Dataset with one dimension per grid of more than one value, in ``grids`` order (a grid of one value sets
     that condition; where none has more, the first grid stays a dimension); every field with units and long
@@ -261,6 +261,8 @@ def condition_cube(
     (``Conditions.validate``) before anything runs.
     """
     allowed = dict(CONDITION_DIMENSIONS, **({"slip_angle": SLIP_ANGLE} if mesh is not None else {}))
+    if mesh is not None and medium3d is None:
+        medium3d = Medium3D.matched(conditions.medium)
     unknown = [n for n in grids if n not in allowed]
     if unknown or not grids:
         extra = "" if mesh is not None else " (slip_angle: the 3D law's, with mesh=)"
@@ -326,7 +328,6 @@ def condition_cube(
     if mesh is None:
         cube.attrs.update(medium=conditions.medium.name, medium_json=medium_json(conditions.medium))
     else:
-        medium3d = Medium3D.matched() if medium3d is None else medium3d
         cube.attrs.update(
             title=cube.attrs["title"] + " (3D law)",
             medium=medium3d.name,

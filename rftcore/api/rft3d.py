@@ -480,7 +480,7 @@ def dynamic_slip_curve(
     wheel resting on the surface (axle at R_out).  Returns arrays over ``drawbars``: "drawbar_pull" (N), "slip",
     "vx" (m/s, mean), "sinkage" (m, R_out - mean axle height), "lateral_force" (N, mean F_y), "torque" (N m, mean
     power / omega), "power" (W), "efficiency", "mx", "mz" (N m, means), "status" (:class:`rftcore.Status` codes;
-    NaN results where not ok)."""
+    NaN where the run failed; a run that did not settle keeps its numbers, its status ``NO_STEADY_STATE`` says so)."""
     db = _finite_array("drawbars", drawbars, unit="N").ravel()
     z0 = mesh.outer_radius if initial_axle_height is None else initial_axle_height
     conds = [
