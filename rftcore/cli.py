@@ -1375,8 +1375,6 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
     _check_model_flags(sub, args)
     law3d = {}
     if args.model == "rft3d":  # each design extruded and run under the 3D law (docs/design.md)
-        if args.bands:
-            sub.error("--bands: the scale-factor nodes are the 2D sand's (eq. 1.5); not with --model rft3d")
         angle = _slip_angle(sub, args) * DEG
         try:
             law3d = dict(force_law="rft3d", medium3d=_medium3d(sub, args), slip_angle=angle)

@@ -393,6 +393,27 @@ def test_designs_under_the_3d_law_are_the_3d_runs_of_their_extruded_wheels():
         DesignProblem("four-spoke", {"bend_angle": THETA}, conditions, force_law="rft3d").validate()
 
 
+def test_optimum_bands_under_the_3d_law_scale_the_3d_sand_with_the_2d_one():
+    from rftcore.analysis.uncertainty import optimum_bands, zeta_factors
+    from rftcore.model.media3d import Medium3D
+
+    p = (0.16, 0.5, 0.84)
+    for factor in zeta_factors(p):  # the matched density follows zeta: scaling it is matching to the scaled sand
+        scaled = GENERIC_SAND.with_zeta_hat(GENERIC_SAND.zeta_hat * factor)
+        assert Medium3D.matched(scaled).density == pytest.approx(factor * Medium3D.matched().density, rel=1e-12)
+    problem = DesignProblem(
+        "grousered", {"grouser_height": (0.004, 0.02)}, Conditions(omega=2.0, mass=5.0, width=0.05, gravity=3.71),
+        {"grouser_thickness": 0.005, "segment_length": 0.01}, SolverSettings(averaging="exact", exact_turns=4),
+        force_law="rft3d", slip_angle=0.1, threads=2,
+    )  # fmt: skip
+    out = optimum_bands(problem, "v", 8, probabilities=p)
+    matched = Medium3D.matched(problem.conditions.medium)
+    weak = replace(problem, medium3d=replace(matched, density=matched.density * zeta_factors(p)[0]))
+    alone = optimise(weak, "v", 8)
+    assert out["nodes"][0]["x"] == alone.x and out["nodes"][0]["value"] == alone.value
+    assert out["nodes"][0]["value"] != out["nodes"][2]["value"]  # the sand's strength moves the answer
+
+
 def test_cli_optimise_under_the_3d_law_matches_the_api(capsys):
     import json
 
@@ -412,8 +433,6 @@ def test_cli_optimise_under_the_3d_law_matches_the_api(capsys):
     found = optimise(problem, "v", 9)
     doc = json.loads(out)
     assert code == 0 and doc["x"] == found.x and doc["value"] == found.value
-    code, _, err = run_cli(capsys, "optimise", "grousered", *flags, *run, *law, *bounds, "--bands")
-    assert code == 2 and "--bands: the scale-factor nodes are the 2D sand's" in err
     code, _, err = run_cli(capsys, "optimise", "grousered", *flags, *run, *bounds, "--slip-angle-deg", "10")
     assert code == 2 and "--slip-angle-deg: applies to --model rft3d only" in err
 

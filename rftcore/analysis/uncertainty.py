@@ -107,6 +107,8 @@ def optimum_bands(
 ) -> dict:
     """A design optimum and how sure it is: :func:`optimise` at the zeta of each chi node (eq. 1.5; the problem's
     medium scaled by :func:`zeta_factors`), and :func:`band` of each variable and of the objective over the nodes.
+    Under the 3D law the 3D medium's density is scaled by the same factor: its xi_n is proportional to the density,
+    and the density matched to a 2D sand (:meth:`Medium3D.matched`) to that sand's zeta.
 
     The nominal node (chi = 1.26, zeta factor 1) is the problem itself, so its answer is ``optimise(problem)``'s.
     Returns {"objective", "probabilities", "nodes": [{chi, zeta_factor, x, value, n_evaluations}], "bands":
@@ -116,7 +118,11 @@ def optimum_bands(
     sand = problem.conditions.medium
     for chi, factor in zip(chi_nodes(probabilities), zeta_factors(probabilities)):
         conditions = replace(problem.conditions, medium=sand.with_zeta_hat(sand.zeta_hat * factor))
-        found = optimise(replace(problem, conditions=conditions), objective, budget, progress=progress)
+        node = replace(problem, conditions=conditions)
+        if problem.force_law == "rft3d":
+            medium3d = problem.law3d_medium
+            node = replace(node, medium3d=replace(medium3d, density=medium3d.density * factor))
+        found = optimise(node, objective, budget, progress=progress)
         x = found.x or {n: math.nan for n in problem.names}
         rows.append(
             {"chi": chi, "zeta_factor": factor, "x": x, "value": found.value, "n_evaluations": found.n_evaluations}
