@@ -6,13 +6,18 @@ Run by hand:  .venv/bin/python benchmarks/bench_rft3d.py
    axle, half of them buried.
 2. The same through rftcore.api.rft3d.loads, packing and validation included.
 3. Loads at 1,000 states in one call (microseconds a state).
+4. A 3D sweep (rftcore.api.rft3d.sweep: free runs of 8 turns, the grousered rim of 4 mm segments, 4 points) on one
+   and on two threads, alternately twice: the ratio (the kernel releases the GIL).
 Best of REPEAT runs each, after a warm-up call (the compile or the cache load is not timed).
 """
+
+import time
 
 import numpy as np
 from bench_interaction import best_of  # the same best-of timer (run from benchmarks/, its folder is on sys.path)
 
 from rftcore.api import rft3d
+from rftcore.api.settings import Conditions
 from rftcore.model.media3d import Medium3D
 from rftcore.model.mesh import extruded
 from rftcore.model.outlines import grousered
@@ -47,6 +52,16 @@ def main():
     packed(states)
     t = best_of(lambda: packed(states), 5)
     print(f"kernel: {n} states in one call: {t * 1e3:.2f} ms, {t / n * 1e6:.1f} us a state")
+    rim = extruded(grousered(0.1, 12, 0.01, 0.005, segment_length=0.004), 0.1)
+    conditions = [Conditions(omega=2.0, mass=10.0, width=0.1)] * 4
+    rft3d.sweep(rim, conditions[:1], slip_angle=0.1)  # warm-up
+    times = {1: [], 2: []}
+    for threads in (1, 2, 1, 2):
+        t = time.perf_counter()
+        rft3d.sweep(rim, conditions, slip_angle=[0.0, 0.1, 0.2, 0.3], threads=threads)
+        times[threads].append(time.perf_counter() - t)
+    one, two = min(times[1]), min(times[2])
+    print(f"sweep: 4 free runs, {rim.n_facets} facets: {one:.2f} s on 1 thread, {two:.2f} s on 2 ({one / two:.2f}x)")
 
 
 if __name__ == "__main__":
