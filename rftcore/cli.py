@@ -625,6 +625,7 @@ def build_parser() -> argparse.ArgumentParser:
         "with --model rft3d the 3D law's planar runs, side slip held at --slip-angle-deg)",
     )
     sc.add_argument("--threads", type=int, default=1, help="threads for --dynamic (default 1)")
+    sc.add_argument("--quiet", action="store_true", help="no progress counter of the --dynamic runs on stderr")
     so = slc.add_mutually_exclusive_group()
     so.add_argument("--json", action="store_true", help="print the curves as JSON (NaN as null)")
     so.add_argument("--csv", metavar="FILE.csv", help="write the curves as CSV (a .csv file in an existing folder)")
@@ -1141,6 +1142,7 @@ def _slip_curve(sub, args) -> int:
         ok = np.isfinite(qs["drawbar_pull"])
         drawbars = qs["drawbar_pull"][ok]
         free = dict(omega=args.omega, spring_mass=args.spring_mass, gravity=kwargs["gravity"], threads=args.threads)
+        free["progress"] = not args.quiet
         if args.model == "rft3d":  # free runs under the 3D law, side slip held (rft simulate --model rft3d's)
             dyn = rft3d_api.dynamic_slip_curve(
                 mesh, drawbars, args.mass, slip_angle=law["slip_angle"], medium=law["medium"], **free

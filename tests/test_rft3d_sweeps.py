@@ -181,7 +181,9 @@ def test_cli_sweep_refuses_bad_3d_flags_before_running(tmp_path, capsys, extra, 
 def test_cli_dynamic_slip_curve_under_the_3d_law(capsys):
     argv = ["slip-curve", *FOUR_SPOKE_3D, "--mass", "20", "--omega", "0.8", "--slip-angle-deg", "10"]
     assert main([*argv, "--slips", "0.2:0.4:0.2", "--dynamic", "--json"]) in (0, 1)
-    doc = json.loads(capsys.readouterr().out)
+    out, err = capsys.readouterr()
+    doc = json.loads(out)
+    assert err.endswith("rftcore: 2/2 points\n")  # the free runs' counter (stdout stays the JSON)
     qs, dyn = doc["quasi_static"], doc["dynamic"]
     assert "lateral_force" in dyn and len(dyn["slip"]) == 2
     ref = rft3d.dynamic_slip_curve(
@@ -189,6 +191,8 @@ def test_cli_dynamic_slip_curve_under_the_3d_law(capsys):
     )
     np.testing.assert_array_equal(np.array(dyn["slip"], dtype=float), ref["slip"])
     np.testing.assert_array_equal(np.array(dyn["lateral_force"], dtype=float), ref["lateral_force"])
+    main([*argv, "--slips", "0.2:0.4:0.2", "--dynamic", "--json", "--quiet"])
+    assert capsys.readouterr().err == ""
 
 
 def test_condition_cube_matches_the_3d_medium_to_the_conditions_sand():

@@ -397,15 +397,16 @@ def dynamic_slip_curve(
     solver: SolverSettings = SolverSettings(averaging="exact"),
     initial_axle_height: float | None = None,
     threads: int = 1,
+    progress: bool = False,
 ) -> dict:
     """The slip curve of the free-driving wheel: one simulation per drawbar force, read at its steady state.
 
     Each point is :func:`rftcore.api.simulation.sweep` with ``drawbar`` (N, opposing +x); in the steady state
     the drawbar pull is the drawbar, v_z averages to 0 and fz to the load.  ``initial_axle_height`` None starts
-    the wheel resting on the surface (axle at R_out).  Returns arrays over ``drawbars``: "drawbar_pull" (N),
-    "slip", "vx" (m/s, mean), "sinkage" (m, R_out - mean axle height), "sinkage_lowest" (m, mean depth of the
-    lowest body point), "torque" (N m, mean power / omega), "power" (W), "efficiency", "status"
-    (:class:`rftcore.Status` codes; NaN results where not ok).
+    the wheel resting on the surface (axle at R_out); ``progress`` counts the runs on stderr.  Returns arrays over
+    ``drawbars``: "drawbar_pull" (N), "slip", "vx" (m/s, mean), "sinkage" (m, R_out - mean axle height),
+    "sinkage_lowest" (m, mean depth of the lowest body point), "torque" (N m, mean power / omega), "power" (W),
+    "efficiency", "status" (:class:`rftcore.Status` codes; NaN results where not ok).
     """
     db = _finite_array("drawbars", drawbars, unit="N")
     z0 = geometry.outer_radius if initial_axle_height is None else initial_axle_height
@@ -422,7 +423,7 @@ def dynamic_slip_curve(
         )
         for d in db.ravel()
     ]
-    r = sweep(geometry, conds, solver, threads=threads)
+    r = sweep(geometry, conds, solver, threads=threads, progress=progress)
     torque = r["power_avg"] / omega
     return {
         "drawbar_pull": db.ravel(),

@@ -473,14 +473,16 @@ def dynamic_slip_curve(
     initial_axle_height: float | None = None,
     lead_ramp: float = DYNAMICS_LEAD_RAMP,
     threads: int = 1,
+    progress: bool = False,
 ) -> dict:
     """The slip curve of the free-driving wheel under the 3D law, side slip held at ``slip_angle``: one
     :func:`simulate` per drawbar force (N, opposing +x), read at its steady state, as
     :func:`rftcore.api.interaction.dynamic_slip_curve` under the 2D law.  ``initial_axle_height`` None starts the
-    wheel resting on the surface (axle at R_out).  Returns arrays over ``drawbars``: "drawbar_pull" (N), "slip",
-    "vx" (m/s, mean), "sinkage" (m, R_out - mean axle height), "lateral_force" (N, mean F_y), "torque" (N m, mean
-    power / omega), "power" (W), "efficiency", "mx", "mz" (N m, means), "status" (:class:`rftcore.Status` codes;
-    NaN where the run failed; a run that did not settle keeps its numbers, its status ``NO_STEADY_STATE`` says so)."""
+    wheel resting on the surface (axle at R_out); ``progress`` counts the runs on stderr.  Returns arrays over
+    ``drawbars``: "drawbar_pull" (N), "slip", "vx" (m/s, mean), "sinkage" (m, R_out - mean axle height),
+    "lateral_force" (N, mean F_y), "torque" (N m, mean power / omega), "power" (W), "efficiency", "mx", "mz" (N m,
+    means), "status" (:class:`rftcore.Status` codes; NaN where the run failed; a run that did not settle keeps its
+    numbers, its status ``NO_STEADY_STATE`` says so)."""
     db = _finite_array("drawbars", drawbars, unit="N").ravel()
     z0 = mesh.outer_radius if initial_axle_height is None else initial_axle_height
     conds = [
@@ -495,7 +497,8 @@ def dynamic_slip_curve(
         )
         for d in db
     ]
-    r = sweep(mesh, conds, solver, medium=medium, slip_angle=slip_angle, lead_ramp=lead_ramp, threads=threads)
+    law = dict(medium=medium, slip_angle=slip_angle, lead_ramp=lead_ramp)
+    r = sweep(mesh, conds, solver, **law, threads=threads, progress=progress)
     return {
         "drawbar_pull": db,
         "slip": r["slip"],
