@@ -72,9 +72,7 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
         medium=media.medium(config["medium"]),
     )
     law3d = {}
-    if (
-        entry.get("model", "rft2d") == "rft3d"
-    ):  # as rft sweep --model rft3d: free runs of the extruded wheel, exact averaging
+    if entry.get("model", "rft2d") == "rft3d":  # as rft sweep --model rft3d: free runs of the extruded wheel
         s = config["rft3d"]
         law3d["mesh"] = extruded(geometry, base.width, plate_thickness=entry.get("plate_thickness"))
         law3d["medium3d"] = Medium3D.from_settings(s["mu_int"], s["mu_surf"], s["density"], base.medium)
