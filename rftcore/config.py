@@ -106,13 +106,19 @@ def _explain(error) -> str:
 
 
 def _fill_defaults(config: dict, schema: dict, root: dict):
-    """Insert schema defaults into ``config`` (recursively, for mappings)."""
+    """Insert schema defaults into ``config`` (recursively, for mappings and for the mappings a list holds)."""
     for name, sub in schema.get("properties", {}).items():
         sub = _resolve(sub, root)
         if name not in config and "default" in sub:
             config[name] = copy.deepcopy(sub["default"])
-        if isinstance(config.get(name), dict) and "properties" in sub:
-            _fill_defaults(config[name], sub, root)
+        value = config.get(name)
+        if isinstance(value, dict) and "properties" in sub:
+            _fill_defaults(value, sub, root)
+        items = _resolve(sub["items"], root) if isinstance(value, list) and isinstance(sub.get("items"), dict) else {}
+        if "properties" in items:
+            for entry in value:
+                if isinstance(entry, dict):
+                    _fill_defaults(entry, items, root)
 
 
 def _resolve(schema: dict, root: dict) -> dict:

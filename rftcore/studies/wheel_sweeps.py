@@ -59,11 +59,11 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
     geometry = outlines.design_geometry(entry["wheel"], where)
     solver = solver_from_config(config["solver"])
     smoothing = entry.get("contact_smoothing", SOLID_CONTACT_SMOOTHING if geometry.solid else 0.0)
-    periods = entry.get("periods", "auto")  # auto: whole periods of the wheel where solver.periods are not
+    periods = entry["periods"]  # auto: whole periods of the wheel where solver.periods are not
     solver = replace(solver, contact_smoothing=float(smoothing)).validate()
     if periods != "auto":
         solver = replace(solver, periods=int(periods)).validate()
-    grids = {"omega": grid(entry["omega"]), "mass": grid(entry["mass"]), "drawbar": grid(entry.get("drawbar", 0.0))}
+    grids = {"omega": grid(entry["omega"]), "mass": grid(entry["mass"]), "drawbar": grid(entry["drawbar"])}
     base = Conditions(
         omega=float(grids["omega"][0]),
         mass=float(grids["mass"][0]),
@@ -72,7 +72,7 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
         medium=media.medium(config["medium"]),
     )
     law3d = {}
-    if entry.get("model", "rft2d") == "rft3d":  # as rft sweep --model rft3d: free runs of the extruded wheel
+    if entry["model"] == "rft3d":  # as rft sweep --model rft3d: free runs of the extruded wheel
         s = config["rft3d"]
         law3d["mesh"] = extruded(geometry, base.width, plate_thickness=entry.get("plate_thickness"))
         law3d["medium3d"] = Medium3D.from_settings(s["mu_int"], s["mu_surf"], s["density"], base.medium)

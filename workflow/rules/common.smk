@@ -50,7 +50,7 @@ def section_params(section):
 def rft3d_medium_params(section, key):
     """The rft3d section's medium (mu_int, mu_surf, density) where an entry of ``section.key`` runs the 3D law, else
     nothing: an edit there reruns only what reads it."""
-    if not any(e.get("model", "rft2d") == "rft3d" for e in config[section][key]):
+    if not any(e["model"] == "rft3d" for e in config[section][key]):
         return ""
     return json.dumps({k: config["rft3d"][k] for k in ("mu_int", "mu_surf", "density")}, sort_keys=True)
 
