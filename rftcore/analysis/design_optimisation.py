@@ -33,6 +33,7 @@ import xarray as xr
 from rftcore.api import rft3d
 from rftcore.api.cubes import SweepSpec, design_geometry
 from rftcore.api.interaction import EquilibriumStatus, slip_curve
+from rftcore.api.packing import cost_of_transport
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import parallel_map, sweep
 from rftcore.model import media
@@ -348,11 +349,9 @@ class Evaluator:
                 meshes.append(None)
                 row.update(status="no_geometry", reason=str(exc))
         law = dict(medium=p.law3d_medium, slip_angle=p.slip_angle)
-        solver = replace(p.solver, averaging="exact")  # as rft simulate --model rft3d: whole tread periods
-        for row, mesh in zip(built, meshes):
-            if mesh is None:
-                continue
-            if "drawbar_pull" in self.objectives:
+        meshed = [(row, mesh) for row, mesh in zip(built, meshes) if mesh is not None]
+        if "drawbar_pull" in self.objectives:
+            for row, mesh in meshed:
                 q = rft3d.slip_curve(
                     mesh, [p.drawbar_slip], c.mass, omega=c.omega, spring_mass=c.spring_mass, gravity=c.gravity,
                     phase_average=p.phase_average, **law,
@@ -360,18 +359,13 @@ class Evaluator:
                 row.update(drawbar_pull=float(q["drawbar_pull"][0]), sinkage_avg=float(q["sinkage"][0]))
                 row["slip"] = p.drawbar_slip
                 row["status"] = "ok" if q["status"][0] == EquilibriumStatus.OK else "no_equilibrium"
-        if "drawbar_pull" in self.objectives:
             return
-        runs = parallel_map(
-            lambda mesh: rft3d.simulate(mesh, c, solver, **law) if mesh is not None else None, meshes, p.threads
-        )
-        load = (c.mass - c.spring_mass) * c.gravity
-        for row, mesh, r in zip(built, meshes, runs):
-            if r is None:
-                continue
+        solver = replace(p.solver, averaging="exact")  # as rft simulate --model rft3d: whole tread periods
+        runs = parallel_map(lambda pair: rft3d.simulate(pair[1], c, solver, **law), meshed, p.threads)
+        for (row, mesh), r in zip(meshed, runs):
             v, power = r["v_avg"], r["power_avg"]
             row.update(v_avg=v, power_avg=power, slip=r["slip"], sinkage_avg=mesh.outer_radius - r["axle_height_avg"])
-            row["cost_of_transport"] = power / (load * v) if v > 0 else math.nan
+            row["cost_of_transport"] = float(cost_of_transport(power, v, [c])[0])
             row["status"] = r["status"].name.lower()
 
     def _within_constraints(self, row) -> bool:
@@ -456,11 +450,12 @@ def optimise(
     evaluator = Evaluator(problem, (objective,), progress)
     values = problem.integer_values()
     combinations = list(itertools.product(*values.values()))
-    if not problem.continuous_names:  # every combination, one batch
+    if problem.continuous_names:
+        for combination in combinations:
+            _search(evaluator, objective, budget, initial_grid, xatol, at=dict(zip(values, combination)))
+    else:  # every combination, one batch
         evaluator.stage = f"{objective}: every value"
         evaluator(np.array(combinations, dtype=np.float64))
-    for combination in combinations if problem.continuous_names else ():
-        _search(evaluator, objective, budget, initial_grid, xatol, at=dict(zip(values, combination)))
     evaluator.done()
     return _optimum(evaluator, objective)
 

@@ -207,14 +207,17 @@ COLUMNS = {
 INTEGER_FIELDS = {"status", "n_markers", "n_steps", "n_rhs", "thesis_status"}
 
 
+def cost_of_transport(power, v_avg, conditions):
+    """P / (load v), the load (m - spring mass) g of each of ``conditions``; NaN where v_avg <= 0."""
+    load = np.array([(c.mass - c.spring_mass) * c.gravity for c in conditions])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(v_avg > 0, power / (load * v_avg), np.nan)
+
+
 def derived(out: np.ndarray, geometries, conditions):
     """slip and cost of transport from the kernel rows."""
     omega = np.array([c.omega for c in conditions])
     radius = np.array([g.outer_radius for g in geometries])
-    load = np.array([(c.mass - c.spring_mass) * c.gravity for c in conditions])
     v = out[:, layout.O_V_AVG]
-    p = out[:, layout.O_POWER_AVG]
     slip = 1.0 - v / (omega * radius)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cot = np.where(v > 0, p / (load * v), np.nan)
-    return slip, cot
+    return slip, cost_of_transport(out[:, layout.O_POWER_AVG], v, conditions)
