@@ -759,6 +759,12 @@ def _check_angles(sub, args):
             sub.error(f"{flag} = {value:g} {unit}: must be a finite number > 0 {unit} ({turn})")
 
 
+def _check_threads(sub, args):
+    """--threads: an integer >= 1 (exit 2 naming the flag)."""
+    if not (isinstance(args.threads, int) and args.threads >= 1):
+        sub.error(f"--threads = {args.threads}: must be an integer >= 1")
+
+
 def _check_output_path(sub, flag, path, suffix):
     """Exit 2 naming ``flag`` unless ``path`` ends in ``suffix`` and its folder exists and is writable."""
     p = Path(path)
@@ -1120,8 +1126,7 @@ def _slip_curve(sub, args) -> int:
     _check_model_flags(sub, args)
     geometry, kwargs = _interaction_inputs(sub, args)
     _check_omega(sub, args.omega, True, False)
-    if not (isinstance(args.threads, int) and args.threads >= 1):
-        sub.error(f"--threads = {args.threads}: must be an integer >= 1")
+    _check_threads(sub, args)
     given = {"width": _spelling(args, "tread_width", "--tread-width")}
     columns = CURVE_COLUMNS
     try:
@@ -1544,8 +1549,7 @@ def main(argv=None) -> int:
 def _sweep(sub, args) -> int:
     """``rft sweep``: the cube of one wheel over condition grids (api.cubes.condition_cube)."""
     _check_output_path(sub, "--output", args.output, ".nc")
-    if not (isinstance(args.threads, int) and args.threads >= 1):
-        sub.error(f"--threads = {args.threads}: must be an integer >= 1")
+    _check_threads(sub, args)
     _check_model_flags(sub, args)
     omega = args.omega if args.omega is not None else [w * DEG for w in args.omega_deg_per_s]
     grids = {"omega": omega, "mass": args.mass, "drawbar": args.drawbar, "gravity": args.gravity}
