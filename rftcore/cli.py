@@ -483,8 +483,14 @@ def _add_rft3d_arguments(p, slip_angle=True, grid=False):
 
 
 def _check_model_flags(sub, args):
-    """Refuse the 3D law's flags under --model rft2d."""
+    """Refuse the 3D law's flags under --model rft2d, and the 2D law's averaging window under rft3d."""
     if args.model == "rft3d":
+        periods = getattr(args, "periods", None)
+        if periods not in (None, "auto", sub.get_default("periods")):
+            sub.error(f"--periods {periods}: applies to --model rft2d only (the 3D law averages whole tread periods)")
+        for dest in ("drft_lambda", "drft_surface_drop"):
+            if getattr(args, dest, 0.0):
+                sub.error(f"{_flag_name(sub, dest)}: applies to --model rft2d only (the 3D law is quasi-static)")
         return
     for dest in RFT3D_FLAGS:
         if getattr(args, dest, None) is not None:
@@ -686,7 +692,7 @@ def _user_geometry(parser, args):
     if args.design == "polar":
         _require(parser, args, "r")
         n = 200 if args.segments is None else args.segments
-        # optimise: the formula's parameters at the centre of their --bounds (checks before any search)
+        # optimise: the formula's parameters at a wheel within their --bounds (checks before any search)
         return outlines.polar(args.r, n, args.segment_length, what="--r", values=getattr(args, "r_values", None))
     _require(parser, args, "radius", "grousers", "grouser_height", "grouser_thickness")
     if args.segments is not None:
@@ -873,22 +879,29 @@ def _simulate(sub, args) -> int:
     result = simulate(geometry, conditions, solver, trajectory=args.trajectory is not None)
     widened = None
     if args.periods == "auto" and result.status == Status.NO_STEADY_STATE:
-        widened = whole_period_crossings(geometry, conditions.omega, solver.periods, result.n_markers, result.t_reached)
+        widened = whole_period_crossings(geometry, conditions.omega, solver, result.n_markers, result.t_reached)
         if widened is not None:  # windows of whole periods of the wheel (docs/outlines.md)
             result = simulate(
                 geometry, conditions, replace(solver, periods=widened), trajectory=result.trajectory is not None
             )
     failed = None
     if args.trajectory is not None:
+        record = {"command": ["rft", *args.argv], "design": geometry.design, "medium": conditions.medium.name}
+        attrs = {**provenance(None), "config_json": json.dumps(record)}  # as rft sweep's cubes
         try:
-            write_netcdf(result.trajectory, args.trajectory)
+            write_netcdf(result.trajectory, args.trajectory, attrs)
         except OSError as exc:  # after the checks, e.g. a full disk: the result is still printed
             failed = f"{sub.prog}: error: --trajectory: could not write {args.trajectory!r}: {exc}"
     _print_result(result, args.json)
     if widened is not None:
+        outcome = (
+            f"averaged over windows of {widened}"
+            if result.status == Status.OK
+            else f"windows of {widened} did not settle either ({result.status.name.lower()})"
+        )
         print(
             f"{sub.prog}: note: windows of {solver.periods} crossings are not whole periods of this wheel (its lobes "
-            f"are not exact copies); averaged over windows of {widened} (--periods auto)",
+            f"are not exact copies); {outcome} (--periods auto)",
             file=sys.stderr,
         )
     hint = _periods_hint(geometry, solver, conditions.omega, result.status, result.n_markers, result.t_reached)
@@ -905,7 +918,7 @@ def _periods_hint(geometry, solver, omega, status, n_markers, t_reached) -> str 
     periods (several crossings per period: lobes that are not exact copies), the --periods that would be."""
     if status != Status.NO_STEADY_STATE:
         return None
-    periods = whole_period_crossings(geometry, omega, solver.periods, n_markers, t_reached)
+    periods = whole_period_crossings(geometry, omega, solver, n_markers, t_reached)
     if periods is None:
         return None
     return (
@@ -923,9 +936,12 @@ def _simulate3d(sub, args) -> int:
     geometry, conditions, solver = _inputs(sub, args)
     mesh, medium = _mesh_and_medium(sub, args, geometry)
     # the 3D dynamics average over whole tread periods of the second half of the run (exact mode's duration)
-    result = rft3d_api.simulate(
-        mesh, conditions, replace(solver, averaging="exact"), medium=medium, slip_angle=angle * DEG
-    )
+    try:
+        result = rft3d_api.simulate(
+            mesh, conditions, replace(solver, averaging="exact"), medium=medium, slip_angle=angle * DEG
+        )
+    except ValueError as exc:  # what the 3D run refuses before any step (a duration under two tread periods)
+        _flag_error(sub, exc)
     out = {k: (v.name.lower() if k == "status" else v) for k, v in result.items()}
     out["status_code"] = int(result["status"])
     if args.json:
@@ -1142,6 +1158,15 @@ def _slip_curve(sub, args) -> int:
         _flag_error(sub, exc, given)
     qs = {k: qs[k] for k in columns}
     qs["status"] = [interaction.EquilibriumStatus(int(c)).name.lower() for c in qs["status"]]
+    spinning = [s for s, st in zip(qs["slip"], qs["status"]) if st == "sank" and abs(s - 1.0) < 1e-9]
+    if spinning and args.model == "rft2d" and kwargs.get("contact_smoothing", 0.0) > 0.0:
+        print(
+            f"{sub.prog}: note: at slip 1 the wheel spins in place: the rim of a round wheel then moves only along "
+            "itself, so under the contact ramp (--contact-smoothing > 0) no part of it leads into the sand and "
+            "nothing carries the load ('sank'); grousers, or the thesis' step rule (--contact-smoothing 0), do "
+            "(docs/interaction.md, 'Slip 1')",
+            file=sys.stderr,
+        )
     curves = {"quasi_static": qs}
     if args.dynamic:
         ok = np.isfinite(qs["drawbar_pull"])
@@ -1306,6 +1331,15 @@ def _optimise_problem(sub, args):
         if key not in variables or (factor != 1.0 and variables[key][0] != "rad"):
             names = [f"{v}_deg" if u == "rad" else v for v, (u, _) in variables.items()]
             sub.error(f"--bounds {name}: must be one of {', '.join(names)} for design {args.design!r}")
+        _check_bound(sub, name, low, high, key in bounds)
+        units = "deg" if factor != 1.0 else variables[key][0]
+        try:
+            dopt.check_in_domain(f"--bounds {name}", key, (low, high), units, scale=factor)
+        except ValueError as exc:
+            sub.error(str(exc))
+        flags = [f for f in (_VARIABLE_FLAGS[key], f"{key}_deg") if getattr(args, f, None) is not None]
+        if flags:
+            sub.error(f"{_flag_name(sub, flags[0])}: not allowed with --bounds {name} (the search varies {key})")
         bounds[key] = (low * factor, high * factor)
     # The shared flags' checks, on the design at the centre of the bounds (the others from their flags or defaults)
     probe = copy.copy(args)
@@ -1352,17 +1386,34 @@ def _polar_problem(sub, args):
         if name not in names:
             known = ", ".join(names) if names else "none: write a letter for each number to optimise"
             sub.error(f"--bounds {name}: not a parameter of --r {args.r!r} (its parameters: {known})")
+        _check_bound(sub, name, low, high, name in bounds)
         bounds[name] = (low, high)
     unset = [n for n in names if n not in bounds]
     if unset:
         sub.error(f"--r {args.r!r}: parameters {unset} need --bounds (or write their values into the formula)")
+    # The shared flags' checks on one wheel within the bounds: the centre, else an end (a design where the
+    # formula gives no wheel is infeasible, not an error: docs/design.md)
     probe = copy.copy(args)
-    probe.r_values = {n: 0.5 * (low + high) for n, (low, high) in bounds.items()}
+    for where in (0.5, 0.0, 1.0):
+        probe.r_values = {n: low + where * (high - low) for n, (low, high) in bounds.items()}
+        try:
+            _user_geometry(sub, probe)
+            break
+        except ValueError:
+            continue
     geometry, conditions, solver = _inputs(sub, probe)
     fixed = {"r": args.r, "segment_length": args.segment_length}
     if args.segment_length is None:
         fixed["n_segments"] = geometry.parameters["n_segments"]
     return _design_problem(sub, args, bounds, conditions, fixed, solver)
+
+
+def _check_bound(sub, name, low, high, repeated):
+    """One --bounds NAME=LOW:HIGH in the units typed (exit 2 naming it)."""
+    if repeated:
+        sub.error(f"--bounds {name}: given twice (one range per variable)")
+    if not (math.isfinite(low) and math.isfinite(high) and low < high):
+        sub.error(f"--bounds {name}={low:g}:{high:g}: must be two finite numbers, low < high")
 
 
 def _design_problem(sub, args, bounds, conditions, fixed, solver):
@@ -1379,6 +1430,8 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
         sub.error(f"--pareto {args.pareto}: must differ from --objective {args.objective}")
     if args.bands and args.pareto is not None:
         sub.error("--bands: applies to one objective, not to a --pareto front")
+    if args.budget is not None and args.pareto is not None:
+        sub.error("--budget: applies to one objective; a --pareto front takes --population and --generations")
     _check_model_flags(sub, args)
     law3d = {}
     if args.model == "rft3d":  # each design extruded and run under the 3D law (docs/design.md)
@@ -1401,9 +1454,10 @@ def _design_problem(sub, args, bounds, conditions, fixed, solver):
             threads=args.threads,
             **law3d,
         ).validate()
+        dopt.check_objectives(problem, (args.objective,) + ((args.pareto,) if args.pareto else ()))
     except ValueError as exc:
         message = str(exc)
-        named = ("max_sinkage", "slip_bounds", "drawbar_slip", "plate_thickness")
+        named = ("max_sinkage", "slip_bounds", "drawbar_slip", "plate_thickness", "objective")
         flag = next((f for f in named if message.startswith(f)), "bounds")
         sub.error(f"--{flag.replace('_', '-')}: {message}")
     if args.pareto is not None and problem.integer_names:
@@ -1443,10 +1497,12 @@ def _optimise(sub, args) -> int:
         ok = bool(rows)
     else:
         budget = args.budget or dopt.default_budget(len(problem.continuous_names))
-        try:
-            found = dopt.optimise(problem, args.objective, budget, progress=not args.quiet)
-        except ValueError as exc:
-            sub.error(f"--budget: {exc}")
+        if problem.continuous_names:
+            try:
+                dopt.search_grid(len(problem.continuous_names), budget)
+            except ValueError as exc:
+                sub.error(f"--budget: {exc}")
+        found = dopt.optimise(problem, args.objective, budget, progress=not args.quiet)
         doc = {
             "objective": args.objective,
             "x": found.x,
@@ -1458,7 +1514,10 @@ def _optimise(sub, args) -> int:
         if args.bands:
             bands = optimum_bands(problem, args.objective, budget, progress=not args.quiet)
             doc["bands"] = {k: {f: _json_value(v) for f, v in b.items()} for k, b in bands["bands"].items()}
-            doc["nodes"] = [{k: _json_value(v) if k != "x" else v for k, v in n.items()} for n in bands["nodes"]]
+            doc["nodes"] = [
+                {k: _json_value(v) if k != "x" else {n: _json_value(x) for n, x in v.items()} for k, v in node.items()}
+                for node in bands["nodes"]
+            ]
     if args.json:
         print(json.dumps(doc, allow_nan=False))
         return 0 if ok else 1
@@ -1484,6 +1543,15 @@ def _optimise(sub, args) -> int:
             cells = "".join(f"{_float(b[k]):>12.6g}" for k in ("nominal", "low_68", "high_68", "low_95", "high_95"))
             print(f"{args.objective if name == 'value' else name:<22}{cells}  {b['monotone']}")
         print(f"simulations           {sum(n['n_evaluations'] for n in doc['nodes'])} (the five searches)")
+        empty = [n for n in doc["nodes"] if n["value"] is None]
+        if empty:
+            chis = ", ".join(format(n["chi"], ".3g") for n in empty)
+            print(
+                f"{sub.prog}: note: {len(empty)} of {len(doc['nodes'])} sand nodes (chi = {chis}) had no feasible "
+                "design: the bands are NaN",
+                file=sys.stderr,
+            )
+            return 1
     return 0
 
 
@@ -1538,6 +1606,9 @@ def main(argv=None) -> int:
     sub = parser._subparsers._group_actions[0].choices[args.command]
     try:
         return _run(sub, args)
+    except KeyboardInterrupt:  # Ctrl-C: nothing half-written is left (atomic writes), one line instead of a traceback
+        print(f"\n{sub.prog}: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:  # stdout closed early (rft ... | head): no traceback, files already written
         try:  # Python's advice: point stdout at devnull so that the flush at exit does not fail again
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -289,7 +289,14 @@ def _semantic_problems(config: dict, schema: dict) -> list[str]:
             problems += _convergence_problems(body, config, schema)
         if section == "wheel_sweeps":
             for entry in body.get("sweeps", []):
-                if not isinstance(entry, dict) or entry.get("model", "rft2d") == "rft3d":
+                if not isinstance(entry, dict):
+                    continue
+                if entry.get("model", "rft2d") == "rft3d":
+                    if entry.get("periods", "auto") != "auto":
+                        problems.append(
+                            f"wheel_sweeps.sweeps[{entry.get('name')}].periods = {entry['periods']!r}: applies to "
+                            "model rft2d only (the 3D law averages whole tread periods; drop it)"
+                        )
                     continue
                 for key in ("slip_angle_deg", "plate_thickness"):
                     if key in entry:

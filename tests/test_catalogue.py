@@ -91,7 +91,10 @@ def test_record_round_trips(tmp_path):
         (lambda t: t.replace('source = "a test"\n', ""), "missing key 'source'"),
         (lambda t: t + "zeta_hat = 0.3\n", "exactly one of zeta_hat or scale_factor"),
         (lambda t: t + "colour = 3\n", "unknown keys ['colour']"),
-        (lambda t: t.replace("scale_factor = 1.5", "scale_factor = -1.5"), "zeta_hat"),
+        (
+            lambda t: t.replace("scale_factor = 1.5", "scale_factor = -1.5"),
+            "scale_factor = -1.5: must be a finite number > 0",
+        ),
         (lambda t: t.replace("coefficients = [", "coefficients = ["), None),
     ],
 )

@@ -45,6 +45,10 @@ def test_trajectory_file(tmp_path, capsys):
     assert ds["v_x"].attrs["units"] == "m s-1" and ds.sizes["time"] > 1000
     assert ds.attrs["Conventions"] == "CF-1.10"
     assert float(ds["time"][-1]) == pytest.approx(25.0)  # the whole --duration, whatever the averaging needs
+    # read alone, the file says how it was made and in which sand
+    assert json.loads(ds.attrs["medium_json"])["name"] == ds.attrs["medium"] == "generic"
+    assert json.loads(ds.attrs["config_json"])["command"][:2] == ["rft", "simulate"]
+    assert ds.attrs["rftcore_version"] and ds.attrs["git_revision"]
 
 
 @pytest.mark.parametrize(

@@ -156,7 +156,7 @@ def test_trajectory_is_written(tmp_path, capsys, calls):
 
 
 def test_a_failed_trajectory_write_keeps_the_result(tmp_path, capsys, calls, monkeypatch):
-    def full_disk(ds, path):
+    def full_disk(ds, path, attrs=None):
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(cli, "write_netcdf", full_disk)

@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from rftcore.cli import main
@@ -61,3 +62,40 @@ def test_an_unverified_medium_is_named_once_on_stderr(capsys):
         assert out.err.count(f"warning: medium {medium!r}: its coefficients are not verified") == 1, out.err
     assert main(forces + ["--medium", "mars_mms"]) == 0
     assert "warning" not in capsys.readouterr().err
+
+
+GENERIC_FILE = (
+    'name = "m"\ncoefficient_order = ["A00", "A10", "B11", "B01", "B-11", "C11", "C01", "C-11", "D10"]\n'
+    "coefficients = [{a00}, 0.169, 0.212, 0.358, 0.055, -0.124, 0.253, 0.007, 0.088]\nscale_factor = {scale}\n"
+    'density = {density}\nsource = "x"\n'
+)
+
+
+@pytest.mark.parametrize(
+    "values, text",
+    [
+        (dict(density=0), "density = 0.0: must be a finite number > 0"),
+        (dict(density=-1), "density = -1.0: must be a finite number > 0"),
+        (dict(scale=-2.576), "scale_factor = -2.576: must be a finite number > 0"),
+        # A00 = -50: sand that pulls a plate pushed straight down
+        (dict(a00=-50), "alpha_z(beta = 0, gamma = 90 deg) / zeta = A00 + A10 + B01 + B11 + B-11 = -49.206"),
+    ],
+)
+def test_an_impossible_medium_file_is_refused_naming_the_key(values, text, tmp_path, capsys):
+    path = tmp_path / "m.toml"
+    path.write_text(GENERIC_FILE.format(**{"a00": 0.206, "scale": 2.576, "density": 1.0, **values}))
+    with pytest.raises(SystemExit) as exc:
+        main(SIM + ["--medium-file", str(path)])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and "--medium-file" in err and text in err, err
+
+
+def test_the_catalogue_generic_coefficients_written_as_a_file_are_the_thesis_sand(tmp_path):
+    import tomllib
+
+    from rftcore.model.media import GENERIC_SAND, medium_from_record
+
+    record = tomllib.loads(GENERIC_FILE.format(a00=0.206, scale=2.576, density=1.0))
+    m = medium_from_record(record)
+    assert m.zeta(9.81) == pytest.approx(GENERIC_SAND.zeta(9.81), rel=1e-12)
+    assert np.allclose(m.alpha(0.3, 1.1), GENERIC_SAND.alpha(0.3, 1.1), rtol=1e-12, atol=0)

@@ -94,6 +94,16 @@ def test_matlab_style_grid_includes_stop_only_when_it_lands():
             "applies to model rft3d only",
         ),
         (
+            lambda c: c["wheel_sweeps"]["sweeps"][1].update(periods=6),
+            "wheel_sweeps.sweeps[grousered_rim_3d].periods = 6",
+            "applies to model rft2d only",
+        ),
+        (
+            lambda c: c["wheel_sweeps"]["sweeps"][0].update(periods=5000),
+            "wheel_sweeps.sweeps[0].periods = 5000",
+            "1000",
+        ),
+        (
             lambda c: c["wheel_sweeps"]["sweeps"][1].update(slip_angle_deg=[0.0, 90.0]),
             "wheel_sweeps.sweeps[1].slip_angle_deg[1] = 90.0",
             "must be in (-90, 90)",

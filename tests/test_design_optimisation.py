@@ -162,6 +162,12 @@ def test_drawbar_pull_at_a_slip_beats_the_grid():
         ({"bounds": {"bend_angle": (3.0, 1.0)}}, "bounds['bend_angle']"),
         ({"max_sinkage": -1.0}, "max_sinkage = -1.0"),
         ({"design": "wagon"}, "design = 'wagon'"),
+        # bounds reaching where the design gives no wheel, in SI
+        ({"bounds": {"bend_angle": (-1.0, 3.0)}}, "bounds['bend_angle'] = (-1.0, 3.0): must lie in (0, 6.28319) rad"),
+        ({"bounds": {"length": (-1.0, 1.0)}}, "bounds['length'] = (-1.0, 1.0): must lie in (0, inf) m"),
+        ({"fixed": {"length": -0.2}}, "fixed['length'] = -0.2: must lie in (0, inf) m"),
+        ({"fixed": {"bend_angle": 2.0}}, "fixed['bend_angle'] = 2.0: bend_angle is bounded"),
+        ({"plate_thickness": 0.01}, "plate_thickness = 0.01: applies under force_law 'rft3d' only"),
     ],
 )
 def test_bad_problems_name_the_field(change, message):
@@ -256,7 +262,9 @@ GROUSERS = {"grouser_thickness": 0.004, "segment_length": 0.002}
 
 def grouser_problem(bounds=None):
     conditions = Conditions(omega=2.0, mass=5.0, width=0.05, gravity=3.71)
-    return DesignProblem("grousered", bounds or {"grouser_height": (0.002, 0.03)}, conditions, GROUSERS, SMOOTHED)
+    bounds = bounds or {"grouser_height": (0.002, 0.03)}
+    fixed = {k: v for k, v in GROUSERS.items() if k not in bounds}
+    return DesignProblem("grousered", bounds, conditions, fixed, SMOOTHED)
 
 
 def test_grouser_height_beats_the_grid_in_20_simulations():
@@ -331,11 +339,43 @@ def test_a_count_and_a_height_together_are_the_best_of_one_search_per_count():
         ({"n_grousers": (6.5, 12)}, "must be whole numbers >= 1 (n_grousers is a count)"),
         ({"n_grousers": (0, 12)}, "must be whole numbers >= 1"),
         ({"n_grousers": (1, 100)}, "100 combinations of n_grousers: at most 64"),
+        ({"n_grousers": (1, 1e12)}, "1000000000000 combinations of n_grousers"),  # counted, not listed
+        ({"grouser_height": (-0.01, 0.03)}, "bounds['grouser_height'] = (-0.01, 0.03): must lie in (0, inf) m"),
     ],
 )
 def test_bad_bounds_on_the_number_of_grousers_are_refused(bounds, message):
     with pytest.raises(ValueError, match=re.escape(message)):
         grouser_problem(bounds).validate()
+
+
+@pytest.mark.parametrize("count", [12.7, 0, math.nan])
+def test_a_fixed_number_of_grousers_must_be_a_whole_count(count):
+    problem = grouser_problem()
+    with pytest.raises(ValueError, match=re.escape("must be a whole number >= 1 (n_grousers is a count)")):
+        replace(problem, fixed={**problem.fixed, "n_grousers": count}).validate()
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        # drawbar pull comes from a quasi-static curve: no v or P to trade it against
+        (lambda p: pareto_front(p, ("drawbar_pull", "power")), "drawbar_pull is read from a quasi-static"),
+        (lambda p: optimise(replace(p, slip_bounds=(0.3, 0.5)), "drawbar_pull"), "drawbar_slip = 0.2: outside"),
+        (lambda p: pareto_front(p, ("v", "power"), anchor_budget=5), "anchor_budget = 5: must be an integer > the 7"),
+        (lambda p: optimise(p, "v", budget=-5), "budget = -5"),
+    ],
+)
+def test_searches_that_cannot_succeed_are_refused_before_any_simulation(call, message, capsys):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        call(grouser_problem())
+    assert "simulations" not in capsys.readouterr().err
+
+
+def test_the_default_budget_fits_the_number_of_variables():
+    # two continuous variables need their 21-point initial grid and more: the default is default_budget(2) = 60
+    problem = grouser_problem({"grouser_height": (0.004, 0.012), "grouser_thickness": (0.003, 0.006)})
+    found = optimise(problem, "cost_of_transport")
+    assert found.x is not None and 21 < found.n_evaluations <= 60
 
 
 def test_a_pareto_front_over_the_number_of_grousers_is_refused_before_any_simulation(capsys):
@@ -371,21 +411,27 @@ def test_designs_under_the_3d_law_are_the_3d_runs_of_their_extruded_wheels():
     conditions = Conditions(omega=2.0, mass=5.0, width=0.05, gravity=3.71)
     law = dict(force_law="rft3d", medium3d=medium, slip_angle=0.15)
     problem = DesignProblem("grousered", {"grouser_height": (0.004, 0.02)}, conditions, fixed, solver, threads=2, **law)
-    rows = Evaluator(problem, ("cost_of_transport",))([[0.006], [0.012]])
-    for row, height in zip(rows, (0.006, 0.012)):
+    rows = Evaluator(problem, ("cost_of_transport",))([[0.009], [0.012], [0.006]])
+    # 6 mm grousers slip hard and still drift by 1% in v after 8 turns: not settled in 4, so infeasible
+    assert rows[2]["status"] == "no_steady_state" and not rows[2]["feasible"]
+    for row, height in zip(rows[:2], (0.009, 0.012)):
         mesh = extruded(grousered(0.1, 12, height, thickness=0.005, segment_length=0.006), 0.05)
         ref = rft3d.simulate(mesh, conditions, solver, medium=medium, slip_angle=0.15)
-        assert row["status"] == ref["status"].name.lower() and row["v_avg"] == ref["v_avg"]
+        assert row["status"] == ref["status"].name.lower() == "ok" and row["v_avg"] == ref["v_avg"]
         assert row["cost_of_transport"] == ref["power_avg"] / (5.0 * 3.71 * ref["v_avg"])
         assert row["sinkage_avg"] == mesh.outer_radius - ref["axle_height_avg"]
     pull = Evaluator(problem, ("drawbar_pull",))([[0.012]])[0]
     q = rft3d.slip_curve(mesh, [0.2], 5.0, omega=2.0, gravity=3.71, phase_average=8, medium=medium, slip_angle=0.15)
     assert pull["drawbar_pull"] == q["drawbar_pull"][0] and pull["feasible"]
-    plain = Evaluator(replace(problem, force_law="rft2d"), ("cost_of_transport",))([[0.012]])[0]
+    plain = Evaluator(replace(problem, force_law="rft2d", medium3d=None, slip_angle=0.0), ("cost_of_transport",))(
+        [[0.012]]
+    )[0]
     assert plain["v_avg"] != rows[1]["v_avg"]  # the 2D law's run is another one
     for bad, message in (
         (dict(force_law="rft4d"), "force_law = 'rft4d': must be rft2d or rft3d"),
         (dict(slip_angle=1.6), "slip_angle"),
+        (dict(force_law="rft2d"), "slip_angle = 0.15: applies under force_law 'rft3d' only"),  # not ignored
+        (dict(plate_thickness=-0.01), "plate_thickness = -0.01 m: must be"),
     ):
         with pytest.raises(ValueError, match=re.escape(message)):
             replace(problem, **bad).validate()
@@ -483,9 +529,29 @@ def test_cli_optimise_json_matches_the_api(capsys):
     "extra, message",
     [
         (("--bounds", "chi=1:2"), "--bounds chi: must be one of bend_angle_deg, length"),
-        (("--bounds", "bend_angle_deg=300:100"), "--bounds: bounds['bend_angle']"),
         (("--bounds", "bend_angle_deg=45"), "expected NAME=LOW:HIGH"),
         (("--bounds", "length=0.2:0.5", "--max-sinkage", "-1"), "--max-sinkage: max_sinkage = -1.0"),
+        # each bound in the units typed, against where the design gives a wheel
+        (("--bounds", "bend_angle_deg=300:400"), "--bounds bend_angle_deg = (300.0, 400.0): must lie in (0, 360) deg"),
+        (("--bounds", "length=-1:1"), "--bounds length = (-1.0, 1.0): must lie in (0, inf) m"),
+        (
+            ("--bounds", "bend_angle_deg=315:45"),
+            "--bounds bend_angle_deg=315:45: must be two finite numbers, low < high",
+        ),
+        (("--bounds", "length=0.2:0.5", "--bounds", "length=0.3:0.4"), "--bounds length: given twice"),
+        (
+            ("--bounds", "bend_angle_deg=45:315", "--bend-angle-deg", "160"),
+            "--bend-angle-deg: not allowed with --bounds",
+        ),
+        (("--bounds", "length=0.2:0.5", "--pareto", "power", "--budget", "8"), "--budget: applies to one objective"),
+        (
+            ("--bounds", "length=0.2:0.5", "--objective", "drawbar_pull", "--pareto", "power"),
+            "--objective: objectives: drawbar_pull is read from a quasi-static slip curve",
+        ),
+        (
+            ("--bounds", "length=0.2:0.5", "--objective", "drawbar_pull", "--slip-bounds", "0.3:0.5"),
+            "--drawbar-slip: drawbar_slip = 0.2: outside slip_bounds",
+        ),
     ],
 )
 def test_cli_optimise_bad_flags_exit_2_naming_them(capsys, extra, message):
@@ -502,3 +568,17 @@ def test_cube_spec_recovers_the_sweep():
     again = cube_spec(cube)
     assert again.solver == spec.solver and again.fixed == spec.fixed and again.gravity == spec.gravity
     np.testing.assert_array_equal(again.dims["bend_angle"], small.dims["bend_angle"])
+
+
+def test_cli_bands_as_json_give_null_where_a_node_has_no_feasible_design(capsys):
+    import json
+
+    flags = ("--radius", "0.1", "--grousers", "12", "--grouser-thickness", "0.004", "--segment-length", "0.002")
+    code, out, _ = run_cli(
+        capsys, "optimise", "grousered", *flags, "--bounds", "grouser_height=0.002:0.03", "--omega", "2", "--mass",
+        "5", "--tread-width", "0.05", "--gravity", "3.71", "--max-sinkage", "1e-6", "--budget", "8", "--bands",
+        "--json", "--quiet",
+    )  # fmt: skip
+    doc = json.loads(out)  # printed at all: the JSON is written with allow_nan=False
+    assert code == 1 and doc["x"] is None
+    assert all(node["x"]["grouser_height"] is None and node["value"] is None for node in doc["nodes"])

@@ -152,13 +152,19 @@ def test_sinkage_equilibrium_carries_the_load_or_says_it_sank():
 
 def test_slip_curve_fields():
     g = cylinder(R, 400)
-    c = slip_curve(g, np.linspace(-0.5, 0.9, 8), 130 / 9.81, omega=2.0, width=W, contact_smoothing=0.01)
+    slips = np.append(np.linspace(-0.5, 0.9, 8), 0.0)  # s = 0: driven (P > 0) yet pulled back (DP < 0)
+    c = slip_curve(g, slips, 130 / 9.81, omega=2.0, width=W, contact_smoothing=0.01)
     assert np.all(c["status"] == 0)
     np.testing.assert_allclose(c["vx"], (1 - c["slip"]) * 2.0 * R)
     np.testing.assert_allclose(c["power"], 2.0 * c["torque"])
-    ok = c["power"] > 0
-    np.testing.assert_allclose(c["efficiency"][ok], c["drawbar_pull"][ok] * c["vx"][ok] / c["power"][ok])
-    assert np.all(np.diff(c["drawbar_pull"][:-2]) > 0)  # DP grows with slip up to its peak
+    useful = (c["power"] > 0) & (c["drawbar_pull"] * c["vx"] > 0)  # driven and delivering drawbar power
+    np.testing.assert_allclose(
+        c["efficiency"][useful], c["drawbar_pull"][useful] * c["vx"][useful] / c["power"][useful]
+    )
+    assert np.isnan(c["efficiency"][~useful]).all()
+    towed = (c["power"] > 0) & (c["drawbar_pull"] < 0)  # driven but pulled back: no efficiency, not a negative one
+    assert towed.any() and useful.any()
+    assert np.all(np.diff(c["drawbar_pull"][:-3]) > 0)  # DP grows with slip up to its peak
 
 
 def test_quasi_static_and_dynamic_cylinder_slip_agree():

@@ -161,3 +161,34 @@ def test_sigkill_mid_sweep_then_unlock_rerun_gives_the_uninterrupted_cubes(tmp_p
     archived = [name for name, _ in _selected(path / "results", INCLUDE, None)]
     assert "results/four_spoke/cube.nc" in archived and not any(name.endswith(".part") for name in archived)
     assert sorted(p.name for p in (path / "results").rglob("*.part")) == sorted([part.name, *real_parts])
+
+
+def test_ctrl_c_stops_a_threaded_sweep_at_the_next_points_and_writes_nothing(tmp_path):
+    # SIGINT (Ctrl-C) into `rft sweep --threads 2` once points are running: the threads take no further points,
+    # the command says so in one line (exit 130, no traceback), and no cube or part file is left
+    import threading
+
+    out = tmp_path / "cube.nc"
+    cmd = [sys.executable, "-m", "rftcore.cli", "sweep", "grousered", "--radius", "0.1", "--grousers", "12",
+           "--grouser-height", "0.01", "--grouser-thickness", "0.005", "--tread-width", "0.15", "--mass",
+           "5,10,20,40", "--omega", "1:4:0.1", "--threads", "2", "--output", str(out)]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    err, started = [], threading.Event()
+
+    def read():
+        for chunk in iter(lambda: proc.stderr.read(1), ""):
+            err.append(chunk)
+            if "points" in "".join(err[-12:]):
+                started.set()
+
+    reader = threading.Thread(target=read)
+    reader.start()
+    assert started.wait(timeout=300), "".join(err)
+    proc.send_signal(signal.SIGINT)
+    proc.wait(timeout=300)
+    reader.join()
+    text = "".join(err)
+    counts = [int(c.split("/")[0]) for c in text.replace("\r", "\n").split() if c.endswith("/124")]
+    assert proc.returncode == 130 and text.rstrip().endswith("rft sweep: interrupted"), text[-500:]
+    assert "Traceback" not in text and counts and max(counts) < 124
+    assert list(tmp_path.iterdir()) == []

@@ -353,6 +353,7 @@ def test_bad_outline_files_are_refused_naming_file_and_segment(tmp_path):
     mixed = "id,x,z\na,-0.1,-0.1\na,0.1,-0.1\na,0,0.1\na,-0.1,-0.1\nb,0,0\nb,0.2,0\n"
     _csv_error(tmp_path, mixed, r"1 closed and 1 open polylines")
     _csv_error(tmp_path, "x,y\n0,0\n", r"needs columns x and z")
+    _csv_error(tmp_path, "x,z\n", r"wheel.csv: no points \(a header only")  # names the file
     with pytest.raises(OutlineError, match="unknown outline file type '.dxf'"):
         load_outline(tmp_path / "wheel.dxf")
     with pytest.raises(OutlineError, match="no such file"):

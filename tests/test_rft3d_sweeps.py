@@ -4,6 +4,7 @@ api.cubes.condition_cube with a mesh, and the CLI's ``rft sweep --model rft3d`` 
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -205,3 +206,65 @@ def test_condition_cube_matches_the_3d_medium_to_the_conditions_sand():
     want = Medium3D.matched(mars.medium)
     assert cube.attrs["medium"] == want.name and cube.attrs["density_kg_m3"] == want.density
     assert float(cube["v_avg"][0]) == alone(mars, 0.1, medium=want)["v_avg"]
+
+
+@pytest.mark.parametrize(
+    "change, status",
+    [
+        (dict(initial_axle_height=200.0), Status.RUNAWAY),  # falls through the air past the runaway speed
+        (dict(drawbar=1000.0), Status.RUNAWAY),  # pulled backwards ever faster
+    ],
+)
+def test_a_wheel_that_never_settles_in_the_sand_is_not_ok_and_has_no_averages(change, status):
+    # the 2D law's statuses for the same runs, and no numbers stored for a motion that has not settled
+    from dataclasses import replace
+
+    result = alone(replace(CONDITIONS, **change), 0.0, SolverSettings(averaging="exact", exact_turns=4))
+    assert result["status"] == status
+    for key in ("v_avg", "power_avg", "slip", "axle_height_avg", "fy_avg"):
+        assert math.isnan(result[key]), key
+    assert rft3d.simulate(MESH, CONDITIONS, SOLVER, medium=MEDIUM)["status"] == Status.OK  # the same wheel settles
+
+
+@pytest.mark.parametrize(
+    "z, x, status",
+    [
+        (lambda t: -0.05 + 0.0 * t, lambda t: 0.1 * t, Status.OK),  # rolls at 0.1 m/s, steady height
+        (lambda t: -0.05 - 2e-4 * t, lambda t: 0.1 * t, Status.NO_STEADY_STATE),  # sinks 2 mm per metre travelled
+        (lambda t: 2.0 - 1.855 * t**2, lambda t: 0.0 * t, Status.NO_STEADY_STATE),  # falls through the air, v = 0
+        (lambda t: -0.05 + 0.0 * t, lambda t: -0.01 * t**2, Status.RUNAWAY),  # backwards ever faster
+        (lambda t: -0.05 + 0.0 * t, lambda t: 0.1 * t + 0.01 * t**2, Status.NO_STEADY_STATE),  # speeding up
+    ],
+)
+def test_the_3d_window_is_settled_only_where_speed_power_and_height_are(z, x, status):
+    # the rule on motions written here: v and P of the window's halves, and the axle's vertical drift
+    t = np.linspace(0.0, 10.0, 2001)
+    energy = 5.0 * t  # a steady 5 W
+    v_floor, p_floor = 1e-4, 5e-3
+    assert rft3d.window_status(t, x(t), z(t), energy, 5.0, 10.0, v_floor, p_floor, 1e-3) == status
+
+
+def test_what_the_3d_law_does_not_read_or_cannot_average_is_refused_before_any_step(monkeypatch):
+    from dataclasses import replace
+
+    ran = []
+    monkeypatch.setattr(rft3d, "integrate_planar", lambda *a: ran.append(a))
+    cases = [
+        (dict(conditions=replace(CONDITIONS, drft_surface_drop=1.0)), "conditions.drft_surface_drop = 1.0: the 3D"),
+        (dict(solver=SolverSettings(averaging="exact", duration=1.0)), "duration = 1 s (solver duration"),
+        (dict(slip_angle=math.nan), "slip_angle = nan rad: must be a finite number in (-pi/2, pi/2)"),
+        (dict(slip_angle=np.array([0.1, 0.2])), "one angle (rad); sweep takes one per condition"),
+    ]
+    for change, message in cases:
+        kwargs = {"conditions": CONDITIONS, "solver": SOLVER, "slip_angle": 0.0, **change}
+        with pytest.raises(ValueError, match=re.escape(message)):
+            rft3d.simulate(MESH, kwargs["conditions"], kwargs["solver"], medium=MEDIUM, slip_angle=kwargs["slip_angle"])
+    with pytest.raises(ValueError, match=re.escape("conditions[1].drft_surface_drop = 1.0")):
+        rft3d.sweep(MESH, [CONDITIONS, replace(CONDITIONS, drft_surface_drop=1.0)], SOLVER)
+    with pytest.raises(TypeError, match="geometry = None: must be a rftcore.WheelGeometry"):
+        condition_cube(None, CONDITIONS, SOLVER, {"omega": [0.8]}, mesh=MESH, medium3d=MEDIUM)
+    with pytest.raises(ValueError, match=re.escape("slip_angle = [0.2, 0.1]: a grid must be strictly increasing")):
+        condition_cube(four_spoke(BEND, 0.1, 4), CONDITIONS, SOLVER, {"slip_angle": [0.2, 0.1]}, mesh=MESH)
+    with pytest.raises(ValueError, match="whole_periods = True: applies under the 2D law"):
+        condition_cube(four_spoke(BEND, 0.1, 4), CONDITIONS, SOLVER, {"omega": [0.8]}, mesh=MESH, whole_periods=True)
+    assert ran == []

@@ -224,6 +224,12 @@ def test_whole_periods_leave_a_wheel_whose_lobes_are_copies_alone():
         auto = condition_cube(wheel, base, solver, {"omega": [1.0, 3.0]}, whole_periods=True)
         assert auto["periods"].values.tolist() == [4, 4]
         xr.testing.assert_identical(auto.drop_vars("periods"), plain)
-    assert whole_period_crossings(cylinder(0.2), 1.0, 4, 40, 10.0) is None  # round: no period to span
-    assert whole_period_crossings(four_spoke(2.6, 0.25), 1.0, 4, 12, 3 * 2 * math.pi) is None  # 1 per period
-    assert whole_period_crossings(four_spoke(2.6, 0.25), 1.0, 4, 0, 10.0) is None  # no crossings: cannot tell
+    four = four_spoke(2.6, 0.25)
+    turn = 2 * math.pi  # s at omega 1: four periods of the four-spoke
+    assert whole_period_crossings(cylinder(0.2), 1.0, solver, 40, 10.0) is None  # round: no period to span
+    assert whole_period_crossings(four, 1.0, solver, 12, 3 * turn) is None  # 1 per period
+    assert whole_period_crossings(four, 1.0, solver, 0, 10.0) is None  # no crossings: cannot tell
+    assert whole_period_crossings(four, 1.0, solver, 3 * 4 * 10, 10 * turn) == 6  # 3 per period: windows of 6
+    assert whole_period_crossings(four, 1.0, solver, round(3.5 * 4 * 10), 10 * turn) is None  # not locked
+    small = SolverSettings(averaging="exact", marker_capacity=11)
+    assert whole_period_crossings(four, 1.0, small, 3 * 4 * 10, 10 * turn) is None  # 2 x 6 + 1 > 11 markers

@@ -188,6 +188,23 @@ def test_cubes_have_dimensions_attributes_and_finite_ok_values(tiny_run, study, 
         assert np.isnan(cube["v_avg"].values[~ok]).all()
 
 
+def test_every_result_file_names_the_units_of_every_number(tiny_run):
+    """Each NetCDF product (not the chunks, which the cubes merge): every variable and coordinate has a long name,
+    and every numeric one units or CF flags (a status), so that a file read alone says N from N m."""
+    missing = []
+    for path in sorted((tiny_run / "results").rglob("*.nc")):
+        if "chunks" in path.parts:
+            continue
+        with xr.open_dataset(path, decode_timedelta=False) as ds:
+            for name, var in {**ds.coords, **ds.data_vars}.items():
+                attrs = var.attrs
+                if "long_name" not in attrs:
+                    missing.append(f"{path.relative_to(tiny_run)}:{name} long_name")
+                if var.dtype.kind in "fiu" and "units" not in attrs and "flag_meanings" not in attrs:
+                    missing.append(f"{path.relative_to(tiny_run)}:{name} units")
+    assert not missing, missing
+
+
 def test_wheel_sweeps_writes_your_wheels_cube(tiny_run):
     from rftcore.api.cubes import condition_cube
     from rftcore.api.settings import Conditions, solver_from_config
@@ -227,7 +244,9 @@ def test_wheel_sweeps_under_the_3d_law_sweep_the_side_slip(tiny_run):
     want = condition_cube(wheel, base, solver, {"slip_angle": np.array([0.0, 15.0]) * np.pi / 180}, **law)
     for name in ("v_avg", "power_avg", "fy_avg", "mz_avg", "status"):
         np.testing.assert_array_equal(cube[name].values, want[name].values, err_msg=name)
-    assert float(cube["fy_avg"][1]) < 0 < float(cube["power_avg"][1])  # (the tiny run's short solver: not settled)
+    ok = cube["status"].values == 0  # the tiny run's 5 turns do not settle this wheel: NaN with the status
+    for name in ("v_avg", "power_avg", "fy_avg"):
+        assert np.isfinite(cube[name].values[ok]).all() and np.isnan(cube[name].values[~ok]).all(), name
     assert (tiny_run / "results/wheel_sweeps/lobes_3d.png").stat().st_size > 0
 
 

@@ -22,7 +22,7 @@ from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import parallel_map, sweep
 from rftcore.model import media
 from rftcore.model.outlines import design_geometry
-from rftcore.model.status import Status
+from rftcore.model.status import Status, flag_attrs
 
 #: The quantities compared: (averaging mode, velocity variable, power variable), as analysis.optima's modes.
 MODES = (("exact", "v_avg", "power_avg"), ("thesis", "thesis_v_avg", "thesis_power_avg"))
@@ -121,10 +121,13 @@ def run_sweeps(section: dict, solver: SolverSettings, medium: str, gravity: floa
         )
         for f in FIELDS:
             attrs = {"long_name": f"{f} against {dim.replace('_', ' ')} at {at}"}
-            if f in units:
-                attrs["units"] = units[f]
+            attrs.update(flag_attrs() if "status" in f else {"units": units.get(f, "1")})
             ds[f"{f}_by_{kind}"] = (("wheel", dim), data[kind][f], attrs)
-    ds["n_segments_by_segments"] = (("wheel", "segments_per_bar"), n_segments, {"long_name": "segments of the wheel"})
+    ds["n_segments_by_segments"] = (
+        ("wheel", "segments_per_bar"),
+        n_segments,
+        {"units": "1", "long_name": "segments of the wheel"},
+    )
     ds.attrs.update(
         reference_rtol=float(section["reference_rtol"]),
         thesis_segments=int(section["thesis_segments"]),

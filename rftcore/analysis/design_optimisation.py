@@ -35,6 +35,7 @@ from rftcore.api.cubes import SweepSpec, design_geometry
 from rftcore.api.interaction import EquilibriumStatus, slip_curve
 from rftcore.api.packing import cost_of_transport
 from rftcore.api.settings import Conditions, SolverSettings
+from rftcore.api.simulation import FIELD_ATTRS as SWEEP_FIELD_ATTRS
 from rftcore.api.simulation import parallel_map, sweep
 from rftcore.model import media
 from rftcore.model.expressions import parameter_names
@@ -42,6 +43,7 @@ from rftcore.model.media3d import Medium3D
 from rftcore.model.mesh import extruded
 from rftcore.model.outlines import grousered, polar
 from rftcore.model.status import Status
+from rftcore.model.validation import check_finite
 
 #: Each design's continuous variables: name -> (units, long_name); every other parameter of the design is fixed.
 DESIGN_VARIABLES = {
@@ -57,6 +59,19 @@ DESIGN_VARIABLES = {
         "radius": ("m", "rim radius"),
         "n_grousers": ("1", "number of grousers"),
     },
+}
+#: Where each built-in variable gives a wheel at all (SI, open intervals; the geometry functions' checks): bounds
+#: must lie inside.  Within them a design may still be infeasible (grousers wider than their pitch).
+VARIABLE_DOMAINS = {
+    "bend_angle": (0.0, 2.0 * math.pi),
+    "length": (0.0, math.inf),
+    "chi": (0.0, math.inf),
+    "radius": (0.0, math.inf),
+    "vertex_depth_fraction": (0.0, 1.0),
+    "width": (-math.inf, math.inf),
+    "grouser_height": (0.0, math.inf),
+    "grouser_thickness": (0.0, math.inf),
+    "n_grousers": (0.0, math.inf),
 }
 #: The variables that take whole numbers only: every value within their bounds is tried (:func:`optimise`).
 INTEGER_VARIABLES = {"grousered": ("n_grousers",)}
@@ -89,8 +104,14 @@ OBJECTIVES = {
     "drawbar_pull": ("drawbar_pull", +1, "N", "quasi-static drawbar pull at the prescribed slip"),
     "max_power": ("power_avg", +1, "W", "mean power (maximised: the max-power angles of Tables 2.1, 2.2)"),
 }
-#: The fields every evaluation records.
-FIELDS = ("v_avg", "power_avg", "cost_of_transport", "slip", "sinkage_avg", "drawbar_pull")
+#: The fields every evaluation records, with their units and long names.
+FIELD_ATTRS = {
+    **{k: SWEEP_FIELD_ATTRS[k] for k in ("v_avg", "power_avg", "cost_of_transport", "slip")},
+    "sinkage_avg": ("m", "mean sinkage (2D law: depth of the lowest body point; 3D law: R_out - axle height)"),
+    "drawbar_pull": ("N", "quasi-static drawbar pull at the prescribed slip"),
+}
+FIELDS = tuple(FIELD_ATTRS)
+EVALUATION_ATTRS = {"units": "1", "long_name": "evaluation number (order simulated)"}
 #: What an infeasible design scores in the (minimised) objective: finite, so that the searches stay well defined.
 INFEASIBLE_SCORE = 1.0e12
 
@@ -137,7 +158,11 @@ class DesignProblem:
                 raise ValueError(f"bounds[{name!r}] = {tuple(pair)!r}: must be two finite numbers, low < high")
             if name in self.integer_names and not (low == int(low) and high == int(high) and low >= 1):
                 raise ValueError(f"bounds[{name!r}] = {tuple(pair)!r}: must be whole numbers >= 1 ({name} is a count)")
-        combinations = math.prod(len(v) for v in self.integer_values().values())
+            if self.design != "polar":  # a formula's parameters have no domain of their own
+                check_in_domain(f"bounds[{name!r}]", name, (low, high), self.variables[name][0])
+        combinations = math.prod(
+            math.floor(self.bounds[n][1]) - math.ceil(self.bounds[n][0]) + 1 for n in self.integer_names
+        )
         if combinations > MAX_INTEGER_COMBINATIONS:
             raise ValueError(
                 f"bounds: {combinations} combinations of {', '.join(self.integer_names)}: at most "
@@ -146,6 +171,15 @@ class DesignProblem:
         unknown = set(self.fixed) - set(DESIGN_DEFAULTS[self.design]) - set(allowed)
         if unknown:
             raise ValueError(f"fixed: {sorted(unknown)} are not parameters of {self.design}")
+        both = sorted(set(self.fixed) & set(self.bounds))
+        if both:
+            raise ValueError(f"fixed[{both[0]!r}] = {self.fixed[both[0]]!r}: {both[0]} is bounded, so it is not fixed")
+        for name, value in self.fixed.items():
+            count = name in INTEGER_VARIABLES.get(self.design, ())
+            if count and not (math.isfinite(float(value)) and float(value) == int(value) and value >= 1):
+                raise ValueError(f"fixed[{name!r}] = {value!r}: must be a whole number >= 1 ({name} is a count)")
+            if name in VARIABLE_DOMAINS and name in allowed and self.design != "polar":
+                check_in_domain(f"fixed[{name!r}]", name, (float(value),), self.variables[name][0])
         unset = [n for n in allowed if self.design == "polar" and n not in self.bounds and n not in self.fixed]
         if unset:
             raise ValueError(f"bounds: the parameters {unset} of r = {self.fixed['r']!r} need bounds (or fixed values)")
@@ -168,6 +202,13 @@ class DesignProblem:
                     f"plate_thickness = None: the 3D law loads a {self.design}'s bars as plates; give their "
                     "thickness (m)"
                 )
+            if self.plate_thickness is not None:
+                check_finite("plate_thickness", self.plate_thickness, 0.0, low_open=True, unit="m")
+        else:
+            given = {"slip_angle": self.slip_angle != 0.0, "plate_thickness": self.plate_thickness is not None}
+            given["medium3d"] = self.medium3d is not None
+            for name in (n for n, set_ in given.items() if set_):
+                raise ValueError(f"{name} = {getattr(self, name)!r}: applies under force_law 'rft3d' only")
         return self
 
     @property
@@ -239,6 +280,19 @@ class DesignProblem:
             return design_geometry(self.design, p)
         values = {n: p[n] for n in self.variables}
         return polar(p["r"], int(p["n_segments"]), p["segment_length"], what="r", values=values)
+
+
+def check_in_domain(field_name: str, name: str, values: tuple, units: str | None, scale: float = 1.0) -> None:
+    """ValueError naming ``field_name`` unless every value lies inside ``name``'s :data:`VARIABLE_DOMAINS` interval;
+    ``values`` and ``units`` as the user gave them, ``scale`` times each value being SI (``DEG`` for degrees)."""
+    low, high = VARIABLE_DOMAINS.get(name, (-math.inf, math.inf))
+    if all(low < v * scale < high for v in values):
+        return
+    shown = values[0] if len(values) == 1 else tuple(values)
+    span = f"({low / scale:g}, {high / scale:g})" + (f" {units}" if units and units != "1" else "")
+    if name == "bend_angle" and scale == 1.0:
+        span += " (0 to 360 deg, exclusive)"
+    raise ValueError(f"{field_name} = {shown!r}: must lie in {span}, where the {name} gives a wheel")
 
 
 def spec_problem(spec: SweepSpec, bounds: dict, **values) -> DesignProblem:
@@ -390,13 +444,13 @@ class Evaluator:
         data = {}
         for n in self.problem.names:
             data[n] = ("evaluation", [r[n] for r in rows], self.problem.variable_attrs(n))
-        for f in FIELDS:
-            units = {"v_avg": "m s-1", "power_avg": "W", "slip": "1", "cost_of_transport": "1", "sinkage_avg": "m"}
-            data[f] = ("evaluation", [r[f] for r in rows], {"units": units.get(f, "N"), "long_name": f})
-        data["feasible"] = ("evaluation", np.array([r["feasible"] for r in rows], dtype=np.int8), {"units": "1"})
+        for f, (units, long_name) in FIELD_ATTRS.items():
+            data[f] = ("evaluation", [r[f] for r in rows], {"units": units, "long_name": long_name})
+        feasible = {"units": "1", "long_name": "1 where the design simulated ok within the constraints"}
+        data["feasible"] = ("evaluation", np.array([r["feasible"] for r in rows], dtype=np.int8), feasible)
         data["status"] = ("evaluation", [r["status"] for r in rows], {"long_name": "simulation status"})
         data["stage"] = ("evaluation", [r["stage"] for r in rows], {"long_name": "search stage"})
-        coords = {"evaluation": ("evaluation", np.arange(len(rows)), {"long_name": "evaluation number"})}
+        coords = {"evaluation": ("evaluation", np.arange(len(rows)), EVALUATION_ATTRS)}
         return xr.Dataset(data, coords=coords, attrs={"design": self.problem.design})
 
 
@@ -436,17 +490,54 @@ class _BudgetSpent(Exception):
     pass
 
 
+def search_grid(n_variables: int, budget, initial_grid=None) -> tuple:
+    """The initial grid's counts of a search over ``n_variables`` continuous variables, with ``budget`` checked
+    against it (ValueError naming the one that is wrong)."""
+    counts = tuple(initial_grid) if initial_grid is not None else default_initial_grid(n_variables)
+    if len(counts) != n_variables or any(int(c) < 2 for c in counts):
+        raise ValueError(f"initial_grid = {counts!r}: one count >= 2 per variable ({n_variables})")
+    if not (isinstance(budget, int) and budget >= int(np.prod(counts)) + 1):
+        raise ValueError(f"budget = {budget!r}: must be an integer > the {int(np.prod(counts))} initial designs")
+    return counts
+
+
+def check_objectives(problem: DesignProblem, objectives) -> None:
+    """ValueError where the objectives cannot be met together on this problem, before any simulation."""
+    unknown = [o for o in objectives if o not in OBJECTIVES]
+    if unknown:
+        raise ValueError(f"objective = {unknown[0]!r}: must be one of {', '.join(OBJECTIVES)}")
+    if "drawbar_pull" in objectives and len(objectives) > 1:
+        raise ValueError(
+            "objectives: drawbar_pull is read from a quasi-static slip curve, which gives no v or P: it cannot "
+            "share a Pareto front with another objective"
+        )
+    if "drawbar_pull" in objectives and problem.slip_bounds is not None:
+        low, high = problem.slip_bounds
+        if not low <= problem.drawbar_slip <= high:
+            raise ValueError(
+                f"drawbar_slip = {problem.drawbar_slip!r}: outside slip_bounds = {problem.slip_bounds!r}, so every "
+                "design would be infeasible"
+            )
+
+
 def optimise(
     problem: DesignProblem,
     objective: str = "v",
-    budget: int = 20,
+    budget: int | None = None,
     initial_grid=None,
     xatol: float = 1e-5,
     progress: bool = False,
 ) -> Optimum:
-    """The best design for one objective in at most ``budget`` simulations (see the module docstring); ``progress``
-    counts the simulations on stderr.  With integer variables the continuous search runs at each combination of
-    their values, ``budget`` simulations each (one where no variable is continuous)."""
+    """The best design for one objective in at most ``budget`` simulations (None: :func:`default_budget`; see the
+    module docstring); ``progress`` counts the simulations on stderr.  With integer variables the continuous search
+    runs at each combination of their values, ``budget`` simulations each (one where no variable is continuous)."""
+    problem.validate()
+    check_objectives(problem, (objective,))
+    budget = default_budget(len(problem.continuous_names)) if budget is None else budget
+    if problem.continuous_names:
+        search_grid(len(problem.continuous_names), budget, initial_grid)
+    elif initial_grid is not None:
+        raise ValueError(f"initial_grid = {initial_grid!r}: no continuous variable to grid (every count is tried)")
     evaluator = Evaluator(problem, (objective,), progress)
     values = problem.integer_values()
     combinations = list(itertools.product(*values.values()))
@@ -476,11 +567,7 @@ def _search(evaluator: Evaluator, objective: str, budget: int, initial_grid=None
         return full
 
     k = int(free.sum())
-    counts = tuple(initial_grid) if initial_grid is not None else default_initial_grid(k)
-    if len(counts) != k or any(int(c) < 2 for c in counts):
-        raise ValueError(f"initial_grid = {counts!r}: one count >= 2 per variable ({k})")
-    if not (isinstance(budget, int) and budget >= int(np.prod(counts)) + 1):
-        raise ValueError(f"budget = {budget!r}: must be an integer > the {int(np.prod(counts))} initial designs")
+    counts = search_grid(k, budget, initial_grid)
     limit = evaluator.n_evaluations + budget
     low, high = problem.low[free], problem.high[free]
     where = "".join(f", {n} {v:g}" for n, v in at.items())
@@ -614,6 +701,8 @@ def pareto_front(
 
     if len(objectives) != 2 or objectives[0] == objectives[1]:
         raise ValueError(f"objectives = {objectives!r}: must be two different objectives")
+    problem.validate()
+    check_objectives(problem, objectives)
     if not (isinstance(population, int) and population >= 4 and isinstance(generations, int) and generations >= 1):
         raise ValueError(f"population = {population!r}, generations = {generations!r}: must be integers >= 4, >= 1")
     if problem.integer_names:
@@ -621,9 +710,14 @@ def pareto_front(
             f"bounds: {', '.join(problem.integer_names)} takes whole numbers, which the Pareto search does not: fix it "
             "(and run a front per value), or use the single-objective search"
         )
-    evaluator = Evaluator(problem, objectives, progress)
     low, high = problem.low, problem.high
     anchor_budget = default_budget(len(low)) if anchor_budget is None else anchor_budget
+    if anchor_budget:
+        try:
+            search_grid(len(low), anchor_budget)
+        except ValueError as exc:
+            raise ValueError(f"anchor_{exc} (or 0: no refinement of the ends)") from None
+    evaluator = Evaluator(problem, objectives, progress)
 
     class _Problem(Problem):
         def __init__(self):
@@ -666,7 +760,7 @@ def pareto_front(
     for o in objectives:
         name, _, units, long_name = OBJECTIVES[o]
         data[name] = ("front", [r[name] for r in front], {"units": units, "long_name": long_name})
-    data["evaluation"] = ("front", [r["evaluation"] for r in front], {"long_name": "evaluation number"})
+    data["evaluation"] = ("front", [r["evaluation"] for r in front], EVALUATION_ATTRS)
     return xr.Dataset(
         data,
         coords={"front": ("front", np.arange(len(front)), {"long_name": "Pareto point (by the first objective)"})},

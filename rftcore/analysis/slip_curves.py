@@ -15,7 +15,7 @@ from rftcore.api.interaction import STATUS_DESCRIPTIONS, EquilibriumStatus, dyna
 from rftcore.api.settings import SolverSettings
 from rftcore.model.geometry import WheelGeometry
 from rftcore.model.media import GENERIC_SAND, Medium
-from rftcore.model.status import Status, flag_meanings
+from rftcore.model.status import Status, flag_attrs
 from rftcore.model.units import EARTH_GRAVITY
 
 #: Variables of the quasi-static Dataset: name -> (units, long_name).
@@ -77,8 +77,7 @@ def design_slip_curves(
             np.array([r["status"] for r in rows], dtype=np.int64),
             {
                 "long_name": "sinkage solve status",
-                "flag_values": np.arange(len(EquilibriumStatus), dtype=np.int64),
-                "flag_meanings": " ".join(s.name.lower() for s in EquilibriumStatus),
+                **flag_attrs(codes=EquilibriumStatus),
                 "comment": "; ".join(STATUS_DESCRIPTIONS[s] for s in EquilibriumStatus),
             },
         )
@@ -124,11 +123,7 @@ def design_slip_curves(
     data["status"] = (
         ("load", "point"),
         np.array([r["status"] for r in rows], dtype=np.int64),
-        {
-            "long_name": "simulation status",
-            "flag_values": np.arange(len(Status), dtype=np.int64),
-            "flag_meanings": flag_meanings(),
-        },
+        {"long_name": "simulation status", **flag_attrs()},
     )
     coords = {
         "load": ("load", loads, {"units": "N", "long_name": "vertical load m g"}),

@@ -101,7 +101,7 @@ def table_2_4_bands(
 def optimum_bands(
     problem: DesignProblem,
     objective: str = "v",
-    budget: int = 20,
+    budget: int | None = None,
     probabilities=DEFAULT_PROBABILITIES,
     progress: bool = False,
 ) -> dict:

@@ -22,10 +22,10 @@ from rftcore.api import rft3d
 from rftcore.api.rft3d import slip_tangent
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import FIELD_ATTRS, sweep, whole_period_crossings
-from rftcore.model.geometry import four_spoke, superball, triangle_wheel
+from rftcore.model.geometry import WheelGeometry, four_spoke, superball, triangle_wheel
 from rftcore.model.media import medium, medium_json
 from rftcore.model.media3d import Medium3D
-from rftcore.model.status import Status, flag_meanings
+from rftcore.model.status import Status, flag_attrs
 from rftcore.model.units import DEG, EARTH_GRAVITY
 
 # name: (config key, factor to SI, units, long_name)
@@ -159,7 +159,7 @@ def merge_chunks(spec: SweepSpec, parts) -> xr.Dataset:
         values = flat[name].values.reshape(spec.shape)
         attrs = {"units": units, "long_name": long_name}
         if name in ("status", "thesis_status"):
-            attrs.update(flag_values=np.arange(len(Status), dtype=np.int64), flag_meanings=flag_meanings())
+            attrs.update(flag_attrs())
             del attrs["units"]
         data[name] = (dims, values.astype(np.int64) if name in _INT_VARIABLES else values, attrs)
     cube = xr.Dataset(data, coords=coords)
@@ -260,6 +260,10 @@ def condition_cube(
     design's parameters, the force law, the solver and the medium in the attributes.  Each grid value is checked
     (``Conditions.validate``) before anything runs.
     """
+    if not isinstance(geometry, WheelGeometry):  # its design and parameters go into the cube's attributes
+        raise TypeError(f"geometry = {geometry!r}: must be a rftcore.WheelGeometry (the design the mesh was made of)")
+    if mesh is not None and whole_periods:
+        raise ValueError("whole_periods = True: applies under the 2D law (the 3D law averages whole tread periods)")
     allowed = dict(CONDITION_DIMENSIONS, **({"slip_angle": SLIP_ANGLE} if mesh is not None else {}))
     if mesh is not None and medium3d is None:
         medium3d = Medium3D.matched(conditions.medium)
@@ -277,6 +281,8 @@ def condition_cube(
                 slip_tangent(float(value))
             else:
                 replace(conditions, **{name: float(value)}).validate()  # names the field, its value and its range
+        if np.any(np.diff(axis) <= 0):  # a cube's coordinate: label slices (sel) need it ordered
+            raise ValueError(f"{name} = {axis.tolist()}: a grid must be strictly increasing (grids[{name!r}])")
     single = {n: float(a[0]) for n, a in zip(names, axes) if a.size == 1}
     if len(single) == len(names):  # nothing swept: the first grid stays a dimension of one value
         single.pop(names[0])
@@ -347,7 +353,7 @@ def _whole_period_windows(geometry, conds, solver, flat: xr.Dataset, threads: in
     widen = {}
     for i in np.flatnonzero(flat["status"].values == Status.NO_STEADY_STATE):
         k = whole_period_crossings(
-            geometry, conds[i].omega, solver.periods, int(flat["n_markers"][i]), float(flat["t_reached"][i])
+            geometry, conds[i].omega, solver, int(flat["n_markers"][i]), float(flat["t_reached"][i])
         )
         if k is not None:
             widen.setdefault(k, []).append(int(i))

@@ -315,9 +315,12 @@ def sinkage_equilibrium(
 
 
 def _efficiency(drawbar_pull, vx, power):
-    """Tractive efficiency DP v_x / (tau omega); NaN where the power is not positive."""
+    """Tractive efficiency DP v_x / (tau omega), the share of the drive power delivered as drawbar power; NaN
+    where the wheel delivers none (DP v_x <= 0: towed, braked or going backwards; there the ratio runs to large
+    negative numbers near zero drive power and means nothing) or draws none (tau omega <= 0)."""
+    useful = np.asarray(drawbar_pull) * np.asarray(vx)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(power > 0.0, drawbar_pull * vx / power, np.nan)
+        return np.where((power > 0.0) & (useful > 0.0), useful / power, np.nan)
 
 
 def _drive(slips, omega, outer_radius, eq):

@@ -53,8 +53,16 @@ def min_period(geometry: WheelGeometry, omega: float, fraction: float) -> float:
     return fraction * 2.0 * np.pi / (omega * geometry.symmetry)
 
 
+def steady_floors(outer_radius: float, conditions: Conditions) -> tuple[float, float]:
+    """The absolute floors (m/s, W) of the steady-state test: |drift| <= steady_rtol (|v| + v_floor), and P alike;
+    1e-3 of the rim speed omega R_out and of m g omega R_out, so that a wheel at rest is tested on a sensible scale."""
+    c = conditions  # the products in this order: the engine's early stop reads them bit for bit
+    return 1e-3 * c.omega * outer_radius, 1e-3 * c.omega * c.mass * c.gravity * outer_radius
+
+
 def runaway_speed(geometry: WheelGeometry, conditions: Conditions, solver: SolverSettings) -> float:
-    """Axle speed (m/s) that ends a run as RUNAWAY: 10 omega R_out + 10 sqrt(g R_out) unless set."""
+    """Axle speed (m/s) that ends a run as RUNAWAY: 10 omega R_out + 10 sqrt(g R_out) unless set (``geometry``:
+    anything with an ``outer_radius``, a 3D mesh too)."""
     if solver.runaway_speed is not None:
         return float(solver.runaway_speed)
     r = geometry.outer_radius
@@ -130,8 +138,7 @@ def pack(geometries: Sequence[WheelGeometry], conditions: Sequence[Conditions], 
         )
         solver_rows[i, S_STOP_EARLY] = 1.0 if solver.stop_early else 0.0  # batch.run_points only
         y0[i, 3] = c.initial_axle_height
-        v_floor[i] = 1e-3 * c.omega * g.outer_radius
-        p_floor[i] = 1e-3 * c.omega * c.mass * c.gravity * g.outer_radius
+        v_floor[i], p_floor[i] = steady_floors(g.outer_radius, c)
     ones = np.ones(n, dtype=np.int64)
     return dict(
         y0=y0,

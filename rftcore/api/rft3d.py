@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rftcore.api.interaction import _drive, _efficiency, _equilibria, _finite_array, _velocity
+from rftcore.api.packing import runaway_speed, steady_floors
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import FIELD_ATTRS as FIELD_ATTRS_2D
 from rftcore.api.simulation import ProgressCounter, point_dataset, run_blocks
@@ -48,6 +49,8 @@ from rftcore.kernels.rft3d import (
     T_MX,
     T_MZ,
     T_T,
+    T_VX,
+    T_VZ,
     T_X,
     T_Z,
     integrate_planar,
@@ -128,10 +131,41 @@ def pack_mesh(
 
 
 def slip_tangent(slip_angle):
-    a = _finite_array("slip_angle", slip_angle, unit="rad")
-    if np.any(np.abs(a) >= 0.5 * math.pi):
-        raise ValueError(f"slip_angle = {slip_angle!r} rad: must be in (-pi/2, pi/2) (-90 to 90 deg, exclusive)")
+    """tan of the side-slip angle(s) (rad), each checked to lie in (-pi/2, pi/2)."""
+    a = np.asarray(slip_angle, dtype=np.float64)
+    if not np.all(np.isfinite(a) & (np.abs(a) < 0.5 * math.pi)):
+        raise ValueError(
+            f"slip_angle = {slip_angle!r} rad: must be a finite number in (-pi/2, pi/2) (-90 to 90 deg, exclusive)"
+        )
     return np.tan(a)
+
+
+def _one_slip_tangent(slip_angle) -> float:
+    if np.ndim(slip_angle) != 0:
+        raise ValueError(f"slip_angle = {slip_angle!r}: one angle (rad); sweep takes one per condition")
+    return float(slip_tangent(slip_angle))
+
+
+def _check_run(mesh: WheelMesh, conditions, solver: SolverSettings, where: str = "conditions") -> None:
+    """What :func:`simulate` refuses before any step: conditions the 3D law does not read, a run too short to
+    average one tread period."""
+    if not isinstance(conditions, Conditions):
+        raise TypeError(f"{where} = {conditions!r}: must be a rftcore.Conditions")
+    conditions.validate()
+    for name in ("drft_lambda", "drft_surface_drop"):
+        if getattr(conditions, name) != 0.0:
+            raise ValueError(
+                f"{where}.{name} = {getattr(conditions, name)!r}: the 3D law is quasi-static; the dynamic RFT "
+                "terms apply under the 2D law only"
+            )
+    if mesh.symmetry != 0:
+        duration, period = solver.resolved_duration(conditions.omega), mesh.tread_period() / conditions.omega
+        if duration < 2.0 * period:
+            raise ValueError(
+                f"duration = {duration:g} s (solver duration / exact_turns at omega {conditions.omega:g} rad/s): "
+                f"must be >= 2 tread periods = {2.0 * period:g} s, so that the averaging window (the second half "
+                "of the run) holds one"
+            )
 
 
 def _result(out, shape):
@@ -221,7 +255,7 @@ def sinkage_equilibrium(
     :func:`rftcore.api.interaction.sinkage_equilibrium`).  Returns "sinkage" (m, NaN without a root), "status"
     (:class:`rftcore.api.interaction.EquilibriumStatus`) and the loads there (NaN without a root)."""
     packed = pack_mesh(mesh, Medium3D.matched() if medium is None else medium, gravity, phase_average)
-    tan_a = float(slip_tangent(slip_angle))
+    tan_a = _one_slip_tangent(slip_angle)
     planar = _Planar(packed, tan_a)
     h, status, flat, shape = _equilibria(planar, mass, spring_mass, gravity, vx, slip, vz, omega, phase, max_sinkage)
     out = planar.full(np.column_stack([np.nan_to_num(h, nan=0.0)] + flat))
@@ -310,18 +344,45 @@ def simulate(
     Averages are taken over the window [t_end - w, t_end], w the largest whole number of tread periods in the
     second half of the run (the second half itself for a round wheel): v_avg and power_avg from the change of
     x and E across it, the axle height and F_y, M_x, M_z by the trapezoid rule.  The status is that of the
-    integration, or ``NO_STEADY_STATE`` when the mean speeds of the window's two halves differ by more than
-    ``solver.steady_rtol`` x |v_avg| (+ 1e-9 m/s).  Returns a dict of floats: "status" (:class:`Status`),
+    integration; ``RUNAWAY`` where the axle's speed passed :func:`rftcore.api.packing.runaway_speed`, or the
+    check fails with the wheel going backwards ever faster; ``NO_STEADY_STATE`` where v or P of the window's two
+    halves differ by more than ``solver.steady_rtol`` (|value| + the floors of
+    :func:`rftcore.api.packing.steady_floors`) or the axle's mean vertical speed over the window exceeds that
+    share of the forward one (still sinking, or not in the sand).  Only an ok run has averages (else NaN).
+    Refused before any step: the dynamic RFT terms of ``conditions``, and a duration under two tread periods.
+    Returns a dict of floats: "status" (:class:`Status`),
     "v_avg", "power_avg", "slip", "axle_height_avg", "fy_avg", "mx_avg", "mz_avg", "t_first", "t_last",
     "n_steps".
     """
-    if not isinstance(conditions, Conditions):
-        raise TypeError(f"conditions = {conditions!r}: must be a rftcore.Conditions")
-    conditions.validate()
     solver.validate()
+    _check_run(mesh, conditions, solver)
+    tan_a = _one_slip_tangent(slip_angle)
     medium = Medium3D.matched() if medium is None else medium
     packed = pack_mesh(mesh, medium, conditions.gravity, lead_ramp=lead_ramp)
-    return _run_packed(mesh, packed, conditions, solver, float(slip_tangent(slip_angle)))
+    return _run_packed(mesh, packed, conditions, solver, tan_a)
+
+
+def window_status(t, x, z, energy, t0, t_end, v_floor, p_floor, steady_rtol) -> Status:
+    """Whether the motion sampled at times ``t`` (axle x and z, m; work done E, J) has settled over [t0, t_end],
+    by the 2D law's test of successive windows: ``OK`` where the mean v and P of the window's two halves agree within
+    ``steady_rtol`` (|value| + ``v_floor`` m/s, ``p_floor`` W) and the axle neither sinks nor rises by more than
+    that share of the distance travelled (a wheel still digging in, or falling through the air, has not settled);
+    else ``RUNAWAY`` where it goes backwards ever faster, ``NO_STEADY_STATE`` otherwise."""
+    mid = 0.5 * (t0 + t_end)
+
+    def rate(y, lo, hi):  # mean rate of change of y over [lo, hi]
+        return (float(np.interp(hi, t, y)) - float(np.interp(lo, t, y))) / (hi - lo)
+
+    v, p = rate(x, t0, t_end), rate(energy, t0, t_end)
+    v_drift = rate(x, mid, t_end) - rate(x, t0, mid)
+    settled = (
+        abs(v_drift) <= steady_rtol * (abs(v) + v_floor)
+        and abs(rate(energy, mid, t_end) - rate(energy, t0, mid)) <= steady_rtol * (abs(p) + p_floor)
+        and abs(rate(z, t0, t_end)) <= steady_rtol * (abs(v) + v_floor)
+    )
+    if settled:
+        return Status.OK
+    return Status.RUNAWAY if v < 0.0 and v_drift < 0.0 else Status.NO_STEADY_STATE
 
 
 def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solver: SolverSettings, tan_a: float):
@@ -367,6 +428,9 @@ def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solve
     window = half if mesh.symmetry == 0 else max(period, math.floor(half / period) * period)
     t0 = t_end - window
     t = traj[:, T_T]
+    if np.max(np.hypot(traj[:, T_VX], traj[:, T_VZ])) > runaway_speed(mesh, conditions, solver):
+        result["status"] = Status.RUNAWAY  # as the 2D law: faster than any wheel driven through sand
+        return result
     if t[0] > t0:  # more steps than the ring buffer holds in the window: a budget, as max_steps
         result["status"] = Status.STEP_BUDGET
         return result
@@ -380,13 +444,14 @@ def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solve
         ys = np.concatenate([[at(col, lo)], traj[keep, col], [at(col, hi)]])
         return float(np.trapezoid(ys, ts) / (hi - lo))
 
+    v_floor, p_floor = steady_floors(mesh.outer_radius, conditions)
+    status = window_status(t, traj[:, T_X], traj[:, T_Z], traj[:, T_E], t0, t_end, v_floor, p_floor, solver.steady_rtol)
+    if status != Status.OK:
+        result.update(status=status, t_first=t0, t_last=t_end)
+        return result  # the averages of a motion that has not settled are not stored (NaN), as under the 2D law
     v_avg = (at(T_X, t_end) - at(T_X, t0)) / window
-    mid = t0 + 0.5 * window
-    v_first = (at(T_X, mid) - at(T_X, t0)) / (0.5 * window)
-    v_second = (at(T_X, t_end) - at(T_X, mid)) / (0.5 * window)
-    settled = abs(v_second - v_first) <= solver.steady_rtol * abs(v_avg) + 1e-9
     result.update(
-        status=Status.OK if settled else Status.NO_STEADY_STATE,
+        status=Status.OK,
         v_avg=v_avg,
         power_avg=(at(T_E, t_end) - at(T_E, t0)) / window,
         slip=1.0 - v_avg / (omega * mesh.outer_radius),
@@ -429,17 +494,15 @@ def sweep(
     ``as_dataset`` a Dataset over ``point`` with units and long names (:data:`FIELD_ATTRS`); ``progress`` prints a
     counter to stderr."""
     conds = list(conditions)
+    solver.validate()
     for i, c in enumerate(conds):
-        if not isinstance(c, Conditions):
-            raise TypeError(f"conditions[{i}] = {c!r}: must be a rftcore.Conditions")
-        c.validate()
-    angles = _finite_array("slip_angle", slip_angle, unit="rad").ravel()
+        _check_run(mesh, c, solver, f"conditions[{i}]")
+    angles = np.asarray(slip_angle, dtype=np.float64).ravel()
     if angles.size not in (1, len(conds)):
         raise ValueError(
             f"slip_angle: {angles.size} angles for {len(conds)} conditions: give one, or one per condition"
         )
     slip_tangent(angles)
-    solver.validate()
     check_count("threads", threads, 1)
     medium = Medium3D.matched() if medium is None else medium
     packed = {g: pack_mesh(mesh, medium, g, lead_ramp=lead_ramp) for g in sorted({c.gravity for c in conds})}
@@ -481,8 +544,7 @@ def dynamic_slip_curve(
     wheel resting on the surface (axle at R_out); ``progress`` counts the runs on stderr.  Returns arrays over
     ``drawbars``: "drawbar_pull" (N), "slip", "vx" (m/s, mean), "sinkage" (m, R_out - mean axle height),
     "lateral_force" (N, mean F_y), "torque" (N m, mean power / omega), "power" (W), "efficiency", "mx", "mz" (N m,
-    means), "status" (:class:`rftcore.Status` codes; NaN where the run failed; a run that did not settle keeps its
-    numbers, its status ``NO_STEADY_STATE`` says so)."""
+    means), "status" (:class:`rftcore.Status` codes; NaN where the run is not ok, as :func:`simulate`)."""
     db = _finite_array("drawbars", drawbars, unit="N").ravel()
     z0 = mesh.outer_radius if initial_axle_height is None else initial_axle_height
     conds = [

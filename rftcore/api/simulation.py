@@ -26,7 +26,7 @@ from rftcore.api.settings import Conditions, Result, SolverSettings
 from rftcore.api.trajectory import trajectory_dataset
 from rftcore.kernels import batch, layout
 from rftcore.model.geometry import WheelGeometry
-from rftcore.model.status import Status, flag_meanings
+from rftcore.model.status import Status, flag_attrs
 
 __all__ = ["FIELD_ATTRS", "Conditions", "Result", "SolverSettings", "SWEEP_FIELDS", "simulate", "sweep"]
 
@@ -107,7 +107,7 @@ def point_dataset(result: dict, solver: SolverSettings, field_attrs: dict = FIEL
         attrs = {"units": units, "long_name": long_name}
         if name in FLAG_FIELDS:
             del attrs["units"]
-            attrs.update(flag_values=np.arange(len(Status), dtype=np.int64), flag_meanings=flag_meanings())
+            attrs.update(flag_attrs())
         data[name] = ("point", result[name], attrs)
     n = len(result["status"])
     point = ("point", np.arange(n, dtype=np.int64), {"long_name": "point index (order of the inputs)"})
@@ -140,9 +140,12 @@ def run_blocks(n: int, threads: int, work, block: int | None = None) -> list[flo
     """
     next_start = [0]
     lock = threading.Lock()
+    stopped = threading.Event()  # set when the caller is interrupted (Ctrl-C): no thread takes another range
 
     def take():
         with lock:
+            if stopped.is_set():
+                return n, n
             start = next_start[0]
             left = n - start
             size = block or max(1, min(16, left // (4 * threads)))
@@ -159,7 +162,12 @@ def run_blocks(n: int, threads: int, work, block: int | None = None) -> list[flo
     if threads == 1:
         return [worker()]
     with ThreadPoolExecutor(max_workers=threads) as pool:
-        return list(pool.map(lambda _: worker(), range(threads)))
+        futures = [pool.submit(worker) for _ in range(threads)]
+        try:
+            return [f.result() for f in futures]
+        except BaseException:  # KeyboardInterrupt in this thread: the others end with the range they run
+            stopped.set()
+            raise
 
 
 def parallel_map(function, items, threads: int) -> list:
@@ -214,22 +222,30 @@ def sweep(
     return point_dataset(result, solver) if as_dataset else result
 
 
-def whole_period_crossings(geometry: WheelGeometry, omega: float, periods: int, n_markers, t_reached) -> int | None:
-    """The crossings per settled window (exact mode) that span whole periods of the wheel where ``periods`` do not.
+def whole_period_crossings(
+    geometry: WheelGeometry, omega: float, solver: SolverSettings, n_markers, t_reached
+) -> int | None:
+    """The crossings per settled window (exact mode) that span whole periods of the wheel where ``solver.periods``
+    do not.
 
     A wheel that repeats itself only every m > 1 upward v_z crossings (lobes that are not exact copies: an
     asymmetric scan, a hand-drawn outline) has successive windows of ``periods`` crossings that cover different
     parts of its period unless m divides ``periods``; they then disagree and the point ends ``NO_STEADY_STATE``
     (docs/outlines.md).  m is read from the run (``n_markers`` crossings in ``t_reached`` s) against the wheel's
-    period 2 pi / (omega symmetry).  Returns the smallest multiple of m >= ``periods``, or None where ``periods``
-    already spans whole periods or the run cannot tell (a round wheel, no crossings)."""
+    period 2 pi / (omega symmetry), and must be a whole number to within a quarter crossing per period (else the
+    motion is not locked to the wheel and no window of whole periods exists).  Returns the smallest multiple of m
+    >= ``periods``, or None where ``periods`` already spans whole periods, the run cannot tell (a round wheel, no
+    crossings), the motion is not locked, or the window would not fit ``solver.marker_capacity``."""
     if not n_markers or geometry.symmetry == 0 or not (math.isfinite(t_reached) and t_reached > 0.0):
         return None
     period = 2.0 * math.pi / (omega * (geometry.symmetry or 1))
-    per_period = max(1, round(n_markers * period / t_reached))
-    if periods % per_period == 0:
+    ratio = n_markers * period / t_reached
+    per_period = max(1, round(ratio))
+    periods = solver.periods
+    if periods % per_period == 0 or abs(ratio - per_period) > 0.25:
         return None
-    return per_period * math.ceil(periods / per_period)
+    widened = per_period * math.ceil(periods / per_period)
+    return widened if 2 * widened + 1 <= solver.marker_capacity else None
 
 
 def simulate(

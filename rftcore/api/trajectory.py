@@ -10,6 +10,7 @@ from rftcore.api.packing import pack
 from rftcore.kernels import batch
 from rftcore.kernels.forces import loads_along, segment_forces
 from rftcore.kernels.layout import M_T, S_STOP_AFTER
+from rftcore.model.media import medium_json
 
 
 def run_path(geometry, conditions, solver, capacity: int = 200_000):
@@ -109,6 +110,10 @@ def trajectory_dataset(geometry, conditions, solver, result=None) -> xr.Dataset:
             },
             "solver_rtol": solver.rtol,
             "solver_atol": solver.atol,
+            # the sand, in full: a trajectory read alone says which medium it ran in
+            "medium": conditions.medium.name,
+            "medium_json": medium_json(conditions.medium),
+            **{f"condition_{k}": getattr(conditions, k) for k in ("drft_lambda", "drft_surface_drop")},
         },
     )
     if result is not None:

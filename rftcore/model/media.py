@@ -76,6 +76,14 @@ class Medium:
                 raise ValueError(f"Medium.{key} = {value!r}: must be finite and > 0")
         if self.bulk_density is not None and not (np.isfinite(self.bulk_density) and self.bulk_density > 0):
             raise ValueError(f"Medium.bulk_density = {self.bulk_density!r} kg/m^3: must be finite and > 0 (or None)")
+        # A horizontal plate pushed straight down (beta = 0, gamma = pi/2: eq. 1.3's arguments are n pi/2) must meet
+        # upward resistance; a sum <= 0 is a dropped sign or a wrong coefficient order, sand that pulls wheels down.
+        straight_down = float(self.A[:, 0].sum() + self.B[:, 1].sum())
+        if not straight_down > 0:
+            raise ValueError(
+                f"Medium {self.name!r}: alpha_z(beta = 0, gamma = 90 deg) / zeta = A00 + A10 + B01 + B11 + B-11 = "
+                f"{straight_down:.6g} N/cm^3: must be > 0 (sand resists a plate pushed straight down)"
+            )
 
     def zeta(self, gravity: float) -> float:
         """Material scale factor zeta = rho g zeta_hat (eq. 2.9)."""
@@ -175,6 +183,8 @@ def medium_from_record(data: dict, where: str = "medium") -> Medium:
         m, n = _term_index(term)
         tables[term[0]][(m - 1, n)] = _number(where, f"coefficient {term}", value)
     density = _number(where, "density", data.get("density", 1.0))
+    if density <= 0:
+        raise ValueError(f"{where}: density = {density!r}: must be a finite number > 0 (1 is the thesis' sand)")
     if ("zeta_hat" in data) == ("scale_factor" in data):
         raise ValueError(f"{where}: give exactly one of zeta_hat or scale_factor (with scale_gravity)")
     if "zeta_hat" in data:
@@ -183,7 +193,10 @@ def medium_from_record(data: dict, where: str = "medium") -> Medium:
         gravity = _number(where, "scale_gravity", data.get("scale_gravity", EARTH_GRAVITY))
         if gravity <= 0:
             raise ValueError(f"{where}: scale_gravity = {gravity!r} m/s^2: must be > 0")
-        zeta_hat = _number(where, "scale_factor", data["scale_factor"]) / gravity / density
+        scale = _number(where, "scale_factor", data["scale_factor"])
+        if scale <= 0:
+            raise ValueError(f"{where}: scale_factor = {scale!r}: must be a finite number > 0 (2.576 in the thesis)")
+        zeta_hat = scale / gravity / density
     bulk = data.get("bulk_density_kg_m3")
     verified = data.get("verified", False)
     if not isinstance(verified, bool):

@@ -435,6 +435,8 @@ def load_outline(
         lines = read_svg(p, segment_length / scale)
     else:
         lines = read_stl_section(p, section_y)
+    if not lines:
+        raise OutlineError(f"{path}: no points (a header only, or an empty drawing): nothing to make a wheel of")
     parameters = {"source": str(path)} | ({"section_y": float(section_y) * scale} if section_y is not None else {})
     return from_polylines(lines, segment_length, scale, parameters=parameters, scale_flag=scale_flag)
 

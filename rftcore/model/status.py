@@ -52,4 +52,13 @@ def status_summary(codes) -> str:
 
 def flag_meanings() -> str:
     """CF `flag_meanings` attribute: space-separated names, in code order."""
-    return " ".join(s.name.lower() for s in Status)
+    return flag_attrs()["flag_meanings"]
+
+
+def flag_attrs(dtype="int64", codes=Status) -> dict:
+    """The CF flag attributes of a variable of ``codes`` (an IntEnum numbered 0, 1, ...: ``Status`` or another
+    status set): ``flag_values`` in the variable's integer type and ``flag_meanings``; such a variable has no
+    ``units``."""
+    import numpy as np
+
+    return {"flag_values": np.arange(len(codes), dtype=dtype), "flag_meanings": " ".join(c.name.lower() for c in codes)}

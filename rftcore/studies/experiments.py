@@ -27,7 +27,7 @@ from rftcore.analysis.experiments import (
     model_medium,
 )
 from rftcore.model.media import THESIS_ZETA_HAT
-from rftcore.model.status import Status, flag_meanings
+from rftcore.model.status import flag_attrs
 from rftcore.output.figures.experiments import fit_figure, line_figure, scaled_figure
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import csv_text, format_value, markdown_table, write_log, write_text
@@ -95,7 +95,7 @@ def predictions_dataset(wheels: dict, lines: dict, at_points: dict, measured: di
             pp[i, j, :n] = at_points[(m, w)]["power_avg"]
     d4, wp, mwp = ("model", "wheel", "load", "drawbar"), ("wheel", "point"), ("model", "wheel", "point")
     zeta = np.array([model_medium(m, fits).zeta_hat for m in MODELS])
-    flags = {"flag_values": np.arange(len(Status), dtype=np.int16), "flag_meanings": flag_meanings()}
+    flags = flag_attrs(np.int16)
     ds = xr.Dataset(
         {
             "velocity": variable(d4, fields["v_avg"], "m s-1", "predicted mean forward axle velocity"),

@@ -185,7 +185,9 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
         attrs={f"algorithm_{s}": f.attrs["algorithm"] for s, f in zip(PARETO_OBJECTIVES, fronts)},
     )
     write_netcdf(pareto, path["pareto.nc"], attrs)
-    write_netcdf(xr.concat(histories, dim="search", join="outer"), path["searches.nc"], attrs)
+    history = xr.concat(histories, dim="search", join="outer")
+    history["search"].attrs["long_name"] = "search case (rows of must_show)"
+    write_netcdf(history, path["searches.nc"], attrs)
     outdir = path["must_show.md"].parent
     pareto_figure(
         panels, outdir / FIGURES[0], title=f"four-spoke at omega {omega:g} rad/s: Pareto fronts over the grid"

@@ -20,7 +20,7 @@ from rftcore.api.simulation import sweep
 from rftcore.config import grid
 from rftcore.model.geometry import cylinder, four_spoke
 from rftcore.model.media import medium
-from rftcore.model.status import Status
+from rftcore.model.status import Status, flag_attrs
 from rftcore.model.units import DEG
 from rftcore.output.figures.media import rate_effects_figure
 from rftcore.output.figures.style import figure_files
@@ -102,7 +102,7 @@ def compute(config: dict, threads: int = 1) -> xr.Dataset:
     cube = xr.Dataset(
         {
             **{k: (dims, v, {"units": VARIABLES[k][0], "long_name": VARIABLES[k][1]}) for k, v in data.items()},
-            "status": (dims, status, {"long_name": "point status (rftcore.Status)"}),
+            "status": (dims, status, {"long_name": "point status (rftcore.Status)", **flag_attrs()}),
         },
         coords={
             "design": ("design", list(designs(section)), {"long_name": "wheel"}),

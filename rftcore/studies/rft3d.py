@@ -35,6 +35,7 @@ import xarray as xr
 
 from rftcore.analysis.engine_tables import table_2_3
 from rftcore.api import rft3d as rft3d_api
+from rftcore.api.interaction import EquilibriumStatus
 from rftcore.api.settings import SolverSettings
 from rftcore.api.simulation import simulate
 from rftcore.config import grid
@@ -44,6 +45,7 @@ from rftcore.model.geometry import four_spoke
 from rftcore.model.media3d import Medium3D
 from rftcore.model.mesh import extruded
 from rftcore.model.outlines import grousered
+from rftcore.model.status import flag_attrs
 from rftcore.model.units import DEG
 from rftcore.output.figures.rft3d import alpha_fits_figure, side_slip_figure
 from rftcore.output.figures.style import figure_files
@@ -103,7 +105,13 @@ def grousered_slip(config: dict) -> xr.Dataset:
         "mz": ("N m", "moment about z through the axle"),
     }
     data = {k: variable(dims, np.array(rows[k]), u, n) for k, (u, n) in units.items()}
-    data["status"] = variable(dims, np.array(rows["status"], dtype=np.int32), None, "sinkage solve status (0: ok)")
+    data["status"] = variable(
+        dims,
+        np.array(rows["status"], dtype=np.int32),
+        None,
+        "sinkage solve status",
+        **flag_attrs("int32", EquilibriumStatus),
+    )
     coords = {
         "slip_angle": ("slip_angle", angles, {"units": "degree", "long_name": "side-slip angle of the axle velocity"}),
         "slip": ("slip", slips, {"units": "1", "long_name": "slip 1 - v_x / (omega R_out)"}),

@@ -24,6 +24,7 @@ the validated config (every key and default in ``workflow/schemas/config.schema.
 
 from __future__ import annotations
 
+import math
 import time
 from pathlib import Path
 
@@ -31,7 +32,7 @@ import numpy as np
 import xarray as xr
 
 from rftcore.analysis.scaling import scaling_runs
-from rftcore.model.status import Status, flag_meanings
+from rftcore.model.status import Status, flag_attrs
 from rftcore.output.figures.scaling import collapse_figure, cylinder_figure, trajectory_figure
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import format_value, markdown_table, write_log, write_table, write_text
@@ -73,14 +74,15 @@ def scaling_dataset(pair_rows: list[dict], cylinder_rows: list[dict], traj: xr.D
     cube = lambda key: np.array([[grid[(k, t)][key] for t in tols] for k in ks])
     codes = lambda key: np.array([[int(Status[grid[(k, t)][key].upper()]) for t in tols] for k in ks])
     pt = ("pair", "tolerance")
+    of_design = lambda d: [first[k]["parameter"] if first[k]["design"] == d else math.nan for k in ks]
     v = {
         "A": variable("pair", per_pair("A"), "1", "gravity scale factor A (eq. 2.12)"),
         "B": variable("pair", per_pair("B"), "1", "length scale factor B (eq. 2.12)"),
         "C": variable("pair", per_pair("C"), "1", "mass scale factor C (eq. 2.12)"),
         "design": variable("pair", np.array(per_pair("design"), dtype=object), None, "wheel design"),
-        "design_parameter": variable(
-            "pair", per_pair("parameter"), None, "four-spoke bend angle theta (rad) or superball chi (1)"
-        ),
+        # one parameter per design, each in its own units (NaN for the other design)
+        "bend_angle": variable("pair", of_design("four-spoke"), "rad", "four-spoke bend angle theta"),
+        "chi": variable("pair", of_design("superball"), "1", "superball shape parameter chi"),
         "drawbar": variable("pair", per_pair("drawbar_N"), "N", "drawbar of the base wheel"),
         "rtol": variable(pt, cube("rtol"), "1", "integrator relative tolerance"),
         "base_v": variable(pt, cube("base_v_m_per_s"), "m s-1", "base wheel mean forward speed"),
@@ -116,7 +118,7 @@ def scaling_dataset(pair_rows: list[dict], cylinder_rows: list[dict], traj: xr.D
     )
     for name in v:
         if "status" in name:  # CF flags, as the sweep cubes
-            v[name][2].update(flag_values=np.arange(len(Status), dtype=np.int64), flag_meanings=flag_meanings())
+            v[name][2].update(flag_attrs())
     ds = xr.Dataset(
         v,
         coords={

@@ -61,7 +61,7 @@ def compute(config: dict, threads: int = 1) -> dict:
     slips = grid(section["slip"])
     loads = np.asarray(section["loads_N"], dtype=np.float64)
     dynamic_slips = list(section["dynamic_slips"])
-    cubes, dyns, groups = [], [], {}
+    cubes, dyns, groups, radii = [], [], {}, []
     for spec in section["designs"]:
         g = design_geometry(spec)
         res = design_slip_curves(
@@ -78,7 +78,8 @@ def compute(config: dict, threads: int = 1) -> dict:
             dynamic_contact_smoothing=float(section["dynamic_contact_smoothing"]),
             threads=threads,
         )
-        cubes.append(res["quasi_static"].assign_attrs(outer_radius_m=g.outer_radius))
+        cubes.append(res["quasi_static"])
+        radii.append(g.outer_radius)
         if res["dynamic"] is not None:
             dyns.append(res["dynamic"])
         groups[spec["name"]] = (
@@ -103,10 +104,19 @@ def compute(config: dict, threads: int = 1) -> dict:
         )
     names = [d["name"] for d in section["designs"]]
     design = ("design", names, {"long_name": "design entry of config slip_curves.designs"})
-    cube = xr.concat(cubes, dim="design", combine_attrs="drop").assign_coords(design=design)
+    cube = _stacked(cubes, design)
+    cube["outer_radius"] = ("design", radii, {"units": "m", "long_name": "outer radius of the design"})
     cube.attrs.update(contact_smoothing_m_s=float(section["contact_smoothing"]), phase_average=section["phase_average"])
-    dyn = xr.concat(dyns, dim="design", combine_attrs="drop").assign_coords(design=design) if dyns else None
+    dyn = _stacked(dyns, design) if dyns else None
     return {"cube": cube, "dynamic": dyn, "groups": groups}
+
+
+def _stacked(cubes: list[xr.Dataset], design: tuple) -> xr.Dataset:
+    """The designs' curves along ``design``: each variable keeps its units and long name (the first design's,
+    which every design shares); the per-design global attributes (outer radius) are dropped."""
+    cube = xr.concat(cubes, dim="design", combine_attrs="override").assign_coords(design=design)
+    cube.attrs = {}
+    return cube
 
 
 def summary_rows(cube: xr.Dataset) -> list[dict]:

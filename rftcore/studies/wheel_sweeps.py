@@ -78,7 +78,8 @@ def sweep_cube(entry: dict, config: dict, threads: int = 1):
         law3d["medium3d"] = Medium3D.from_settings(s["mu_int"], s["mu_surf"], s["density"], base.medium)
         grids["slip_angle"] = grid(entry.get("slip_angle_deg", 0.0)) * DEG
         solver = replace(solver, averaging="exact")
-    return condition_cube(geometry, base, solver, grids, threads=threads, whole_periods=periods == "auto", **law3d)
+    auto = periods == "auto" and not law3d  # the 3D law averages whole tread periods itself
+    return condition_cube(geometry, base, solver, grids, threads=threads, whole_periods=auto, **law3d)
 
 
 def summary_row(name: str, cube) -> dict:

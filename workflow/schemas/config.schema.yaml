@@ -1262,6 +1262,7 @@ properties:
             periods:
               type: [integer, string]
               minimum: 1
+              maximum: 1000
               pattern: "^auto$"
               default: auto
               description: >-
