@@ -1507,7 +1507,9 @@ def _optimise(sub, args) -> int:
             "objective": args.objective,
             "x": found.x,
             "value": _json_value(found.value),
-            "result": {k: _json_value(v) for k, v in (found.row or {}).items()},
+            "result": {
+                k: int(v) if k in problem.integer_names else _json_value(v) for k, v in (found.row or {}).items()
+            },
             "n_evaluations": found.n_evaluations,
         }
         ok = found.x is not None

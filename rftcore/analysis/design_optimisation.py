@@ -33,7 +33,6 @@ import xarray as xr
 from rftcore.api import rft3d
 from rftcore.api.cubes import SweepSpec, design_geometry
 from rftcore.api.interaction import EquilibriumStatus, slip_curve
-from rftcore.api.packing import cost_of_transport
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import FIELD_ATTRS as SWEEP_FIELD_ATTRS
 from rftcore.api.simulation import parallel_map, sweep
@@ -416,10 +415,8 @@ class Evaluator:
             return
         solver = replace(p.solver, averaging="exact")  # as rft simulate --model rft3d: whole tread periods
         runs = parallel_map(lambda pair: rft3d.simulate(pair[1], c, solver, **law), meshed, p.threads)
-        for (row, mesh), r in zip(meshed, runs):
-            v, power = r["v_avg"], r["power_avg"]
-            row.update(v_avg=v, power_avg=power, slip=r["slip"], sinkage_avg=mesh.outer_radius - r["axle_height_avg"])
-            row["cost_of_transport"] = float(cost_of_transport(power, v, [c])[0])
+        for (row, _), r in zip(meshed, runs):
+            row.update({k: r[k] for k in ("v_avg", "power_avg", "slip", "sinkage_avg", "cost_of_transport")})
             row["status"] = r["status"].name.lower()
 
     def _within_constraints(self, row) -> bool:

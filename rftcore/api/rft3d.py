@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rftcore.api.interaction import _drive, _efficiency, _equilibria, _finite_array, _velocity
-from rftcore.api.packing import runaway_speed, steady_floors
+from rftcore.api.packing import cost_of_transport, runaway_speed, steady_floors
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import FIELD_ATTRS as FIELD_ATTRS_2D
 from rftcore.api.simulation import ProgressCounter, point_dataset, run_blocks
@@ -351,8 +351,8 @@ def simulate(
     share of the forward one (still sinking, or not in the sand).  Only an ok run has averages (else NaN).
     Refused before any step: the dynamic RFT terms of ``conditions``, and a duration under two tread periods.
     Returns a dict of floats: "status" (:class:`Status`),
-    "v_avg", "power_avg", "slip", "axle_height_avg", "fy_avg", "mx_avg", "mz_avg", "t_first", "t_last",
-    "n_steps".
+    "v_avg", "power_avg", "slip", "cost_of_transport" (P / (load v)), "axle_height_avg", "sinkage_avg"
+    (R_out - axle height), "fy_avg", "mx_avg", "mz_avg", "t_first", "t_last", "n_steps".
     """
     solver.validate()
     _check_run(mesh, conditions, solver)
@@ -419,7 +419,8 @@ def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solve
         traj = np.roll(traj, -(n_out % TRAJECTORY_CAPACITY), axis=0)
     else:
         traj = traj[:n_out]
-    nan = dict.fromkeys(("v_avg", "power_avg", "slip", "axle_height_avg", "fy_avg", "mx_avg", "mz_avg"), math.nan)
+    averages = ("v_avg", "power_avg", "slip", "cost_of_transport", "axle_height_avg", "sinkage_avg")
+    nan = dict.fromkeys((*averages, "fy_avg", "mx_avg", "mz_avg"), math.nan)
     result = {"status": Status(code), **nan, "t_first": math.nan, "t_last": math.nan, "n_steps": int(n_steps)}
     if code != Status.OK:
         return result
@@ -450,12 +451,16 @@ def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solve
         result.update(status=status, t_first=t0, t_last=t_end)
         return result  # the averages of a motion that has not settled are not stored (NaN), as under the 2D law
     v_avg = (at(T_X, t_end) - at(T_X, t0)) / window
+    power_avg = (at(T_E, t_end) - at(T_E, t0)) / window
+    axle_height_avg = mean(T_Z, t0, t_end)
     result.update(
         status=Status.OK,
         v_avg=v_avg,
-        power_avg=(at(T_E, t_end) - at(T_E, t0)) / window,
+        power_avg=power_avg,
         slip=1.0 - v_avg / (omega * mesh.outer_radius),
-        axle_height_avg=mean(T_Z, t0, t_end),
+        cost_of_transport=float(cost_of_transport(power_avg, v_avg, [conditions])[0]),
+        axle_height_avg=axle_height_avg,
+        sinkage_avg=mesh.outer_radius - axle_height_avg,
         fy_avg=mean(T_FY, t0, t_end),
         mx_avg=mean(T_MX, t0, t_end),
         mz_avg=mean(T_MZ, t0, t_end),
@@ -468,7 +473,11 @@ def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solve
 #: The fields of :func:`simulate` and :func:`sweep` (``as_dataset``): name -> (units, long_name), the 2D law's
 #: where the two share a name.
 FIELD_ATTRS = {
-    **{k: FIELD_ATTRS_2D[k] for k in ("status", "v_avg", "power_avg", "slip", "axle_height_avg")},
+    **{k: FIELD_ATTRS_2D[k] for k in ("status", "v_avg", "power_avg", "slip", "cost_of_transport", "axle_height_avg")},
+    "sinkage_avg": (
+        "m",
+        "mean sinkage of the axle, R_out - axle height (the 3D law's; the 2D law's is the lowest point)",
+    ),
     "fy_avg": ("N", "mean lateral force on the wheel (+y along the axle; reported, not integrated)"),
     "mx_avg": ("N m", "mean moment about the heading x (reported, not integrated)"),
     "mz_avg": ("N m", "mean moment about the vertical z (reported, not integrated)"),
@@ -565,7 +574,7 @@ def dynamic_slip_curve(
         "drawbar_pull": db,
         "slip": r["slip"],
         "vx": r["v_avg"],
-        "sinkage": mesh.outer_radius - r["axle_height_avg"],
+        "sinkage": r["sinkage_avg"],
         "lateral_force": r["fy_avg"],
         "torque": r["power_avg"] / omega,
         "power": r["power_avg"],
