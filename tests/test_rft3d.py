@@ -446,3 +446,27 @@ def test_cli_forces_rft3d_json(capsys):
     with pytest.raises(SystemExit):
         main(argv.replace("--model rft3d", "").split() + ["--mu-int", "0.3"])
     assert "--mu-int: applies to --model rft3d only" in capsys.readouterr().err
+
+
+def test_faces_of_one_plate_inside_another_carry_no_load():
+    # where a spoke meets its tread (and the spokes meet at the hub) the boxes overlap: a face whose centroid is
+    # inside another bar's box meets no sand; the rule written here as distances to each bar's mid-plane
+    geometry = four_spoke(150 * math.pi / 180, 0.1, 15)
+    width, thickness = 0.2, 0.002
+    mesh = extruded(geometry, width, plate_thickness=thickness)
+    centres = mesh.mesh.triangles_center
+    bars = [(p, q) for line in geometry.outline for p, q in zip(line[:-1], line[1:])]
+    faces_per_bar = mesh.n_facets // len(bars)
+    inside_other = np.zeros(mesh.n_facets, dtype=bool)
+    for i, (p, q) in enumerate(bars):
+        d = (q - p) / np.hypot(*(q - p))
+        rel = centres[:, [0, 2]] - p
+        along, across = rel @ d, rel @ np.array([d[1], -d[0]])
+        inside = (along > 1e-12) & (along < np.hypot(*(q - p)) - 1e-12) & (np.abs(across) < 0.5 * thickness - 1e-12)
+        inside &= np.abs(centres[:, 1]) < 0.5 * width - 1e-12
+        inside[i * faces_per_bar : (i + 1) * faces_per_bar] = False  # a box's own faces
+        inside_other |= inside
+    assert inside_other.sum() == 16 and np.array_equal(mesh.covered, inside_other)
+    assert len(mesh.kernel_arrays()[6]) == mesh.n_facets - 16  # the loads' arrays leave them out
+    assert extruded(superball(2.0, 0.1, 80), 0.3).covered is None  # a solid prism: every face on the surface
+    assert np.array_equal(mesh.scaled(2.0).covered, mesh.covered)

@@ -46,16 +46,21 @@ class WheelMesh:
     symmetry: int | None = None
     n_outline_edges: int = 0
     parameters: dict = field(default_factory=dict)
+    #: Faces inside another part of the wheel (an open design's plates where they meet): no sand reaches them, so
+    #: they carry no load (``kernel_arrays`` leaves them out).  None: every face is on the surface.
+    covered: np.ndarray | None = None
 
     @property
     def n_facets(self) -> int:
         return int(len(self.mesh.faces))
 
     def kernel_arrays(self) -> tuple:
-        """(cx, cy, cz, nx, ny, nz, area): contiguous float64[n_facets] each (m, unit normal, m^2)."""
-        c = np.asarray(self.mesh.triangles_center, dtype=np.float64)
-        n = np.asarray(self.mesh.face_normals, dtype=np.float64)
-        a = np.asarray(self.mesh.area_faces, dtype=np.float64)
+        """(cx, cy, cz, nx, ny, nz, area) of the faces that meet sand (not :attr:`covered`): contiguous float64
+        arrays (m, unit normal, m^2)."""
+        keep = slice(None) if self.covered is None else ~self.covered
+        c = np.asarray(self.mesh.triangles_center, dtype=np.float64)[keep]
+        n = np.asarray(self.mesh.face_normals, dtype=np.float64)[keep]
+        a = np.asarray(self.mesh.area_faces, dtype=np.float64)[keep]
         return tuple(np.ascontiguousarray(v) for v in (c[:, 0], c[:, 1], c[:, 2], n[:, 0], n[:, 1], n[:, 2], a))
 
     def tread_period(self) -> float:
@@ -79,6 +84,7 @@ class WheelMesh:
             self.symmetry,
             self.n_outline_edges,
             dict(self.parameters),
+            self.covered,
         )
 
 
@@ -177,18 +183,32 @@ def _prism(outline: np.ndarray, width: float, n_width: int, n_radial: int):
     return tris
 
 
-def _bar_box(p: np.ndarray, q: np.ndarray, width: float, thickness: float, n_along: int, n_width: int):
-    """Triangles of a closed box about the bar p-q (x, z): thickness across it in the plane, width along y."""
+def _box_frame(p: np.ndarray, q: np.ndarray, width: float, thickness: float):
+    """The box about the bar p-q (x, z): its corner o, its edges (a along the bar, t its thickness in the plane,
+    w its width along y) and the unit vectors u along the bar and m across it."""
     d2 = q - p
     length = float(np.hypot(*d2))
     u = np.array([d2[0], 0.0, d2[1]]) / length  # along the bar
     m = np.array([u[2], 0.0, -u[0]])  # in-plane normal
+    o = np.array([p[0], -0.5 * width, p[1]]) - 0.5 * thickness * m
+    return o, (length * u, thickness * m, width * np.array([0.0, 1.0, 0.0])), (u, m)
+
+
+def _inside_box(points: np.ndarray, frame, tol: float) -> np.ndarray:
+    """Which points lie inside the box ``frame`` (:func:`_box_frame`) by more than ``tol`` (m) from every face."""
+    o, edges, _ = frame
+    inside = np.ones(len(points), dtype=bool)
+    for e in edges:
+        size = float(np.linalg.norm(e))
+        s = (points - o) @ (e / size)
+        inside &= (s > tol) & (s < size - tol)
+    return inside
+
+
+def _bar_box(p: np.ndarray, q: np.ndarray, width: float, thickness: float, n_along: int, n_width: int):
+    """Triangles of a closed box about the bar p-q (x, z): thickness across it in the plane, width along y."""
+    o, (a, t, w), (u, m) = _box_frame(p, q, width, thickness)
     ey = np.array([0.0, 1.0, 0.0])
-    half = 0.5 * width
-    o = np.array([p[0], -half, p[1]]) - 0.5 * thickness * m
-    a = length * u
-    t = thickness * m
-    w = width * ey
     tris = []
     tris += _patch(o, a, w, n_along, n_width, -m)  # back face
     tris += _patch(o + t, a, w, n_along, n_width, m)  # front face
@@ -245,7 +265,7 @@ def extruded(
             )
         check_positive("plate_thickness", plate_thickness)
         step = max_edge if max_edge is not None else float(np.min(geometry.length))
-        boxes = []
+        boxes, frames = [], []
         n_edges = 0
         for line in geometry.outline:
             line = np.asarray(line, dtype=np.float64)
@@ -253,14 +273,23 @@ def extruded(
                 n_along = max(1, math.ceil(float(np.hypot(*(q - p))) / step - 1e-9))
                 box = _bar_box(p, q, float(width), float(plate_thickness), n_along, n_width)
                 boxes.append(_closed_mesh(box, geometry.design))  # each box closed on its own: bars may touch
+                frames.append(_box_frame(p, q, float(width), float(plate_thickness)))
                 n_edges += n_along
         params["plate_thickness"] = float(plate_thickness)
         mesh = trimesh.util.concatenate(boxes)
         check_watertight(mesh, geometry.design)
+        # where plates meet (the hub, a spoke's bend), the faces of one inside another carry no load (Newton's
+        # 3D-RFT removes such covered patches): a face counts as covered when its centroid is inside another box
+        owner = np.repeat(np.arange(len(boxes)), [len(b.faces) for b in boxes])
+        centres = np.asarray(mesh.triangles_center)
+        covered = np.zeros(len(centres), dtype=bool)
+        for i, frame in enumerate(frames):
+            covered |= (owner != i) & _inside_box(centres, frame, 1e-9 * float(plate_thickness))
     if geometry.solid:
         mesh = _closed_mesh(tris, geometry.design)
+        covered = None
     radius = float(np.max(np.hypot(mesh.vertices[:, 0], mesh.vertices[:, 2])))
-    return WheelMesh(geometry.design, mesh, float(width), radius, geometry.symmetry, n_edges, params)
+    return WheelMesh(geometry.design, mesh, float(width), radius, geometry.symmetry, n_edges, params, covered)
 
 
 def from_stl(path, units: str, *, design: str = "stl", symmetry: int | None = None) -> WheelMesh:
