@@ -231,3 +231,29 @@ def test_conditions_reject_bad_dynamic_settings():
         Conditions(omega=1.0, mass=1.0, width=0.1, drft_surface_drop=-1.0).validate()
     ok = Conditions(omega=1.0, mass=1.0, width=0.1, medium=MEDIA["poppy_lp"], drft_lambda=1.0).validate()
     assert ok.drft_inertia() == 638.0
+
+
+@pytest.mark.parametrize("design", ["cylinder", "four_spoke"])
+def test_per_segment_forces_are_the_simulated_loads_with_the_surface_drop_on(design):
+    # segment_forces (animations, per-segment plots) under dynamic RFT: each segment's force as the NumPy twin
+    # computes it, over the whole wheel's contact zone, so that they sum to what the simulation integrates
+    from rftcore.kernels.forces import segment_forces
+
+    geometry = four_spoke(math.radians(150), 0.1, segments_per_bar=20) if design == "four_spoke" else None
+    if geometry is None:
+        geometry, _ = _cylinder_arrays(0.1, 120)
+    conditions = Conditions(omega=7.0, mass=2.0, width=0.02)
+    smoothing = 1e-3 if geometry.solid else 0.0
+    args = pack([geometry], [conditions], SolverSettings(contact_smoothing=smoothing))
+    r = geometry.outer_radius
+    params = args["params"][0].copy()
+    params[[P_DRFT_INERTIA, P_DRFT_SURFACE_DROP, P_DRFT_RADIUS]] = (900.0, 1.0, r)
+    kernel = [args[k] for k in ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")]
+    t, state = 0.3, np.array([0.3, -0.05, 0.0, r - 0.03, 0.0])
+    per = segment_forces(t, state, *kernel, geometry.solid, params, args["coeffs"][0])
+    _, _, fx, fz = dynamic_segment_forces_numpy(t, state, geometry, conditions, r, 900.0, 1.0, smoothing)
+    scale = np.abs(fz).sum()
+    np.testing.assert_allclose(per[:, 4], fx, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(per[:, 5], fz, rtol=0, atol=1e-9 * scale)
+    whole = dynamic_wheel_loads(t, state, *kernel, geometry.solid, params, args["coeffs"][0])
+    np.testing.assert_allclose(per[:, 4:].sum(axis=0), whole[:2], rtol=1e-12)

@@ -289,7 +289,28 @@ def segment_load(
 
 @njit(cache=True, error_model="numpy")
 def dynamic_wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs):
-    """(F_x, F_z, torque) by dynamic RFT (Agarwal, Karsai, Goldman & Kamrin 2021, eq. 4); N, N, N m.
+    """(F_x, F_z, torque) by dynamic RFT: the sum over segments of :func:`dynamic_segment_loads`; N, N, N m.
+
+    Called by :func:`wheel_loads` when ``params[P_DRFT_INERTIA]`` or ``params[P_DRFT_SURFACE_DROP]`` is
+    non-zero; arguments as there, without chunks (every segment is visited: the contact zone needs them all).
+    """
+    per = dynamic_segment_loads(
+        t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs
+    )
+    fx_tot = 0.0
+    fz_tot = 0.0
+    torque = 0.0
+    for i in range(per.shape[0]):  # in segment order, as the engine has always summed them
+        fx_tot += per[i, 0]
+        fz_tot += per[i, 1]
+        torque += per[i, 2]
+    return fx_tot, fz_tot, torque
+
+
+@njit(cache=True, error_model="numpy")
+def dynamic_segment_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs):
+    """Each segment's (F_x, F_z, torque) by dynamic RFT (Agarwal, Karsai, Goldman & Kamrin 2021, eq. 4): float64[n, 3]
+    (N, N, N m; zero above the surface).
 
     t = alpha(beta, gamma) H(-z~) |z~| - n lambda rho v_n^2, z~ = z + dh, per segment:
 
@@ -305,8 +326,8 @@ def dynamic_wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, s
       leading face, n.v > 0, with the contact-rule ramp when ``smoothing`` > 0; either face of a thin bar)
       gets -n lambda rho v_n^2 times its area, n its normal (a bar's from its attack angle).
 
-    Called by :func:`wheel_loads` when ``params[P_DRFT_INERTIA]`` or ``params[P_DRFT_SURFACE_DROP]`` is
-    non-zero; arguments as there, without chunks (every segment is visited: the contact zone needs them all).
+    The contact zone is the whole wheel's, so a segment's load is its share of :func:`dynamic_wheel_loads`
+    (per-segment plots draw what the simulation integrates).
     """
     omega = params[P_OMEGA]
     width = params[P_WIDTH]
@@ -359,9 +380,7 @@ def dynamic_wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, s
                 lowest = min(lowest, edge)
                 highest = max(highest, edge)
     split = 0.5 * (lowest + highest)
-    fx_tot = 0.0
-    fz_tot = 0.0
-    torque = 0.0
+    out = np.zeros((n, 3))
     for i in range(n):
         if depth[i] <= 0.0:
             continue  # above the undisturbed surface (the drop only lowers it)
@@ -408,10 +427,10 @@ def dynamic_wheel_loads(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, s
             fx -= nx * f
             fz -= nz * f
             tq -= rx * nz * f - rz * nx * f
-        fx_tot += fx
-        fz_tot += fz
-        torque += tq
-    return fx_tot, fz_tot, torque
+        out[i, 0] = fx
+        out[i, 1] = fz
+        out[i, 2] = tq
+    return out
 
 
 @njit(cache=True, error_model="numpy")
@@ -631,7 +650,9 @@ def segment_forces(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx
     """Per-segment positions, velocities and forces at one instant (for plots and animations).
 
     Returns float64[n_seg, 6]: x, z (m, absolute: axle position plus the rotated midpoint), v_x, v_z (m/s),
-    f_x, f_z (N).  Forces come from :func:`wheel_loads` on one segment at a time, so there is one force law.
+    f_x, f_z (N).  Forces come from :func:`wheel_loads` on one segment at a time, so there is one force law; with
+    a dynamic-RFT term on, from :func:`dynamic_segment_loads` (its contact zone, hence the surface drop, is the
+    whole wheel's: one segment alone would be its own zone).
     ``t`` (s), ``state`` float64[5], the ``seg_*`` float64[n_seg], ``solid``, ``params`` float64[N_PARAMS] and
     ``coeffs`` float64[24] are as in the module docstring (no chunks: each segment is its own).
     """
@@ -640,9 +661,23 @@ def segment_forces(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx
     omega = params[P_OMEGA]
     c = math.cos(omega * t)
     s = math.sin(omega * t)
+    dynamic = dynamic_terms_on(params)
+    per = np.zeros((0, 3))
+    if dynamic:
+        per = dynamic_segment_loads(
+            t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx, seg_nz, solid, params, coeffs
+        )
     for i in range(n):
         rx = c * seg_x[i] + s * seg_z[i]
         rz = -s * seg_x[i] + c * seg_z[i]
+        out[i, 0] = state[2] + rx
+        out[i, 1] = state[3] + rz
+        out[i, 2] = state[0] + omega * rz
+        out[i, 3] = state[1] - omega * rx
+        if dynamic:
+            out[i, 4] = per[i, 0]
+            out[i, 5] = per[i, 1]
+            continue
         one = slice(i, i + 1)
         edges, bounds = segment_chunks(seg_x[one], seg_z[one], seg_cos2b[one], seg_sin2b[one], seg_len[one])
         fx, fz, _ = wheel_loads(
@@ -661,10 +696,6 @@ def segment_forces(t, state, seg_x, seg_z, seg_cos2b, seg_sin2b, seg_len, seg_nx
             params,
             coeffs,
         )
-        out[i, 0] = state[2] + rx
-        out[i, 1] = state[3] + rz
-        out[i, 2] = state[0] + omega * rz
-        out[i, 3] = state[1] - omega * rx
         out[i, 4] = fx
         out[i, 5] = fz
     return out
