@@ -225,6 +225,7 @@ GRID_KEYS = {
     "vertex_depth_fraction",
     "depth_fraction",
     "zeta_factor",
+    "probabilities",
 }
 
 
@@ -287,6 +288,10 @@ def _semantic_problems(config: dict, schema: dict) -> list[str]:
                 )
         if section == "convergence":
             problems += _convergence_problems(body, config, schema)
+        if section == "uncertainty" and 0.5 not in body.get("probabilities", [0.5]):
+            problems.append(
+                f"uncertainty.probabilities = {body['probabilities']!r}: must include 0.5 (the nominal sand)"
+            )
         if section == "wheel_sweeps":
             for entry in body.get("sweeps", []):
                 if not isinstance(entry, dict):

@@ -111,6 +111,17 @@ def test_round_trip(results, tmp_path):
     assert cube["v_avg"].attrs["units"] == "m s-1"
 
 
+def test_only_the_listed_products_are_packed(results, tmp_path):
+    # the workflow passes its inputs: a file left over from an earlier config is not this run's result
+    (results / "study" / "renamed_away.png").write_bytes((results / "study" / "fig.png").read_bytes())
+    listed = [results / "study" / n for n in ("cube.nc", "fig.png", "table.csv")]
+    path = write_archive(results, tmp_path / "out" / "a.tar.gz", CONFIG, only=listed)
+    names = [m.name.split("/", 1)[1] for m, _ in members(path)]
+    assert "results/study/renamed_away.png" not in names and "results/study/fig.png" in names
+    assert "results/study/renamed_away.png" in [m.name.split("/", 1)[1] for m, _ in members(build(results, tmp_path))]
+    assert verify_archive(path) == []
+
+
 def test_archives_are_deterministic_and_named_by_config(results, tmp_path):
     a = build(results, tmp_path).read_bytes()
     b = build(results, tmp_path).read_bytes()

@@ -7,6 +7,7 @@ full default DAG as a dry run, the linter, and invalid configs rejected
 before any job.
 """
 
+import json
 import os
 import shutil
 import subprocess
@@ -107,6 +108,8 @@ TINY = {
 def workdir(path: Path, overrides: dict) -> Path:
     (path / "config").mkdir(parents=True, exist_ok=True)
     shutil.copy(ROOT / "config/config.yaml", path / "config/config.yaml")
+    if not (path / "data").exists():  # the default config's outline files, relative to the working directory
+        (path / "data").symlink_to(ROOT / "data")
     (path / "tiny.yaml").write_text(yaml.safe_dump(overrides))
     return path
 
@@ -151,6 +154,12 @@ def test_archive_verifies_and_gives_the_cubes_back(tiny_run):
     with xr.open_dataset(tiny_run / "results/superball/cube.nc") as cube:
         xr.testing.assert_identical(cubes["results/superball/cube.nc"], cube.load())
     assert (tiny_run / "results/animations/four_spoke_a1.gif").stat().st_size > 0
+    import tarfile
+
+    with tarfile.open(archive) as tar:
+        packed = {m.name.split("/", 1)[1] for m in tar.getmembers()}
+    # every sweep cube and the report (the archive packs the rule's inputs: tests/test_archive.py)
+    assert {f"results/{s}/cube.nc" for s in SWEEP_STUDIES} | {"results/report/report.html"} <= packed
 
 
 def test_report_embeds_every_figure_and_the_scorecard(tiny_run):
@@ -203,6 +212,11 @@ def test_every_result_file_names_the_units_of_every_number(tiny_run):
                 if var.dtype.kind in "fiu" and "units" not in attrs and "flag_meanings" not in attrs:
                     missing.append(f"{path.relative_to(tiny_run)}:{name} units")
     assert not missing, missing
+    # products that read the run's medium and gravity beside their section record both
+    for name in ("slip_curves/cube.nc", "slip_curves/dynamic.nc", "rft3d/grousered_slip.nc"):
+        with xr.open_dataset(tiny_run / "results" / name) as ds:
+            record = json.loads(ds.attrs["config_json"])
+            assert ds.attrs["medium"] == record["medium"] == "generic" and "gravity" in record, name
 
 
 def test_wheel_sweeps_writes_your_wheels_cube(tiny_run):
@@ -253,6 +267,14 @@ def test_wheel_sweeps_under_the_3d_law_sweep_the_side_slip(tiny_run):
 def test_rerun_with_no_change_runs_nothing(tiny_run):
     out = snakemake(tiny_run, "-n", "-c1")
     assert "Nothing to be done" in out.stdout + out.stderr
+
+
+def test_a_new_git_revision_alone_reruns_nothing(tiny_run, tmp_path, monkeypatch):
+    # editing the config file (or the docs) in a checkout makes its revision -dirty; only the code decides what
+    # reruns (studies.code_digest), the revision is provenance. GIT_DIR at an empty folder: revision "unknown".
+    monkeypatch.setenv("GIT_DIR", str(tmp_path))
+    out = snakemake(tiny_run, "-n", "-c1")
+    assert "Nothing to be done" in out.stdout + out.stderr, planned_jobs(out.stdout)
 
 
 def test_one_and_two_cores_give_identical_cubes(tiny_run, tmp_path):
@@ -393,6 +415,31 @@ def test_lint_has_no_warning_but_the_environment_one(tmp_path):
         ({"mass_study": {"mass": [68.0, -100.0]}}, "mass_study.mass[1] = -100.0"),
         ({"solver": {"rtol": "tight"}}, "solver.rtol = 'tight'"),
         ({"superbal": {"chi": [1.0]}}, "superbal: unknown key"),
+        # what only building the wheel finds (studies.config_problems), still before any job
+        (
+            {
+                "slip_curves": {
+                    "designs": [{"name": "bad", "design": "polar", "r": "0.1*(1+cos(phi", "tread_width": 0.1}]
+                }
+            },
+            "slip_curves.designs[bad].r: expected ')'",
+        ),
+        (
+            {
+                "wheel_sweeps": {
+                    "sweeps": [
+                        {
+                            "name": "gone",
+                            "wheel": {"design": "outline", "file": "missing.csv"},
+                            "tread_width": 0.1,
+                            "omega": 1.0,
+                            "mass": 3.0,
+                        }
+                    ]
+                }
+            },
+            "missing.csv",
+        ),  # fmt: skip
     ],
 )
 def test_invalid_config_is_rejected_before_any_job(tmp_path, overrides, named):

@@ -45,7 +45,7 @@ MEDIUM = "medium.json"  # the run's medium in full (rftcore.model.media.Medium.r
 VERSIONS = "versions.txt"
 RESULTS = "results"
 #: File-name patterns packed by default: cubes and other NetCDF, tables, figures.
-INCLUDE = ("*.nc", "*.csv", "*.md", "*.png", "*.pdf")
+INCLUDE = ("*.nc", "*.csv", "*.md", "*.png", "*.pdf", "*.html")
 #: Folders never packed: per-job chunks (merged into the cubes), logs and per-job timings (they differ run to run).
 EXCLUDE_DIRS = ("chunks", "logs", "benchmarks")
 _MTIME = 0  # fixed member times: the archive's bytes depend on content only
@@ -96,8 +96,9 @@ def versions_text() -> str:
     return "\n".join(lines) + "\n"
 
 
-def _selected(results_dir: Path, include, skip: Path | None) -> list[tuple[str, Path]]:
-    """(archive path, file) of every file to pack, sorted by archive path."""
+def _selected(results_dir: Path, include, skip: Path | None, only=None) -> list[tuple[str, Path]]:
+    """(archive path, file) of every file to pack, sorted by archive path; ``only`` (paths) limits them to those."""
+    keep = None if only is None else {Path(p).resolve() for p in only}
     picked = []
     for root, dirs, files in os.walk(results_dir):
         # Hidden entries include atomic_path's half-written ".name.part" files.
@@ -106,7 +107,7 @@ def _selected(results_dir: Path, include, skip: Path | None) -> list[tuple[str, 
             path = Path(root) / fname
             if fname.startswith(".") or fname.endswith(".log") or not path.is_file():
                 continue
-            if skip is not None and path.resolve() == skip:
+            if (skip is not None and path.resolve() == skip) or (keep is not None and path.resolve() not in keep):
                 continue
             if any(fnmatch.fnmatch(fname, pattern) for pattern in include):
                 picked.append((f"{RESULTS}/{path.relative_to(results_dir).as_posix()}", path))
@@ -146,12 +147,16 @@ def _info(name: str, size: int) -> tarfile.TarInfo:
     return info
 
 
-def write_archive(results_dir, out_path, config: dict, name: str = "rft-wheels", include=INCLUDE, log=None) -> Path:
+def write_archive(
+    results_dir, out_path, config: dict, name: str = "rft-wheels", include=INCLUDE, log=None, only=None
+) -> Path:
     """Pack ``results_dir`` into a deterministic .tar.gz at ``out_path``; returns its path.
 
     ``out_path`` may be an existing folder: the archive then gets
     :func:`archive_name` inside it.  ``include`` lists file-name patterns;
     ``chunks/``, ``logs/`` and ``benchmarks/`` folders, ``*.log`` and hidden files are skipped.
+    ``only`` (paths; the workflow's: its products) packs those of the files alone, so that a file left over from
+    an earlier config (an entry renamed since) is not archived as if this run had made it.
     The archive is written atomically.
     """
     results_dir = Path(results_dir)
@@ -165,7 +170,7 @@ def write_archive(results_dir, out_path, config: dict, name: str = "rft-wheels",
     if not out_path.name.endswith(".tar.gz"):
         raise ValueError(f"out_path = {str(out_path)!r}: must end in .tar.gz")
     top = out_path.name[: -len(".tar.gz")]
-    files = _selected(results_dir, tuple(include), out_path.resolve())
+    files = _selected(results_dir, tuple(include), out_path.resolve(), only)
     if not files:
         raise ValueError(f"results_dir = {str(results_dir)!r}: no files matching {list(include)}")
 

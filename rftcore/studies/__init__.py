@@ -68,6 +68,52 @@ def revision() -> str:
     return git_revision()
 
 
+def config_problems(config: dict) -> list[str]:
+    """What the schema cannot check and a study would find only inside its job, one line each: every wheel the
+    config names is built (a formula that does not parse, an outline file missing or self-intersecting, a design
+    without one of its parameters).  The workflow refuses a config with any, before any job."""
+    from rftcore.model.outlines import design_geometry
+
+    entries = {
+        "wheel_sweeps": ("sweeps", "wheel"),
+        "slip_curves": ("designs", None),
+        "convergence": ("wheels", "wheel"),
+    }
+    wheels = []
+    for section, (key, field) in entries.items():
+        for i, entry in enumerate(config.get(section, {}).get(key, [])):
+            where = f"{section}.{key}[{entry.get('name', i)}]" + (f".{field}" if field else "")
+            wheels.append((where, entry[field] if field else entry))
+    problems = []
+    for where, spec in wheels:
+        try:
+            design_geometry(spec, where)
+        except ValueError as exc:  # an outline file's errors too (OutlineError)
+            problems.append(str(exc) if where in str(exc) else f"{where}: {exc}")
+    return problems
+
+
+def section_record(config: dict, name: str) -> dict:
+    """What a section's products record as their config (:func:`rftcore.output.netcdf.provenance`): the section,
+    with the run's medium and gravity, which such a study reads beside it."""
+    return {**config[name], "medium": config["medium"], "gravity": config["gravity"]}
+
+
+def code_digest() -> str:
+    """SHA-256 (16 hex digits) of what the results are computed from besides the config: the package's sources and
+    the data files shipped with it (experiment tables, media, wheels).  The workflow's params carry it, so that a
+    code change reruns what it affects while an edit of the config file, the docs or the tests does not (the git
+    revision, ``-dirty`` after any edit, reran everything)."""
+    import hashlib
+
+    root = Path(__file__).resolve().parents[2]
+    digest = hashlib.sha256()
+    files = sorted((root / "rftcore").rglob("*.py")) + sorted(p for p in (root / "data").rglob("*") if p.is_file())
+    for path in files:
+        digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
 def output_paths(names: list[str], outputs) -> dict:
     """``{product name: Path}`` from a study's ``products(config)`` and the rule's outputs (in that order)."""
     outputs = [Path(p) for p in outputs]

@@ -16,6 +16,7 @@ def products(config: dict) -> list[str]:
 
 
 def run(config: dict, inputs, outputs, threads: int = 1, log=None):
-    """Pack the results root (the folder above this target's own) into ``outputs[0]``."""
+    """Pack the products in ``inputs`` (every study's and the report's) from the results root (the folder above
+    this target's own) into ``outputs[0]``."""
     out = Path(outputs[0])
-    write_archive(out.parent.parent, out, config, log=log)
+    write_archive(out.parent.parent, out, config, log=log, only=inputs)

@@ -51,6 +51,7 @@ from rftcore.output.figures.rft3d import alpha_fits_figure, side_slip_figure
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import write_log, write_table
 from rftcore.output.netcdf import provenance, variable, write_netcdf
+from rftcore.studies import section_record
 
 FOLDER = "rft3d"
 
@@ -199,7 +200,7 @@ def run(config: dict, inputs: list, outputs: list, threads: int = 1, log=None) -
         raise ValueError(f"outputs: {len(outputs)} paths for the {len(names)} products {names}")
     files = dict(zip(names, map(Path, outputs)))
     cube = grousered_slip(config)
-    write_netcdf(cube, files["grousered_slip.nc"], provenance(config[FOLDER]))
+    write_netcdf(cube, files["grousered_slip.nc"], provenance(section_record(config, FOLDER)))
     curves = {
         f"{a:g} deg": {k: cube[k].sel(slip_angle=a).values for k in ("drawbar_pull", "lateral_force", "sinkage")}
         | {"slip": cube["slip"].values}

@@ -38,6 +38,7 @@ from rftcore.output.figures.slip_curves import slip_curve_figure
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import write_log, write_table
 from rftcore.output.netcdf import provenance, write_netcdf
+from rftcore.studies import section_record
 
 FOLDER = "slip_curves"
 
@@ -155,7 +156,7 @@ def run(config: dict, inputs: list, outputs: list, threads: int = 1, log=None) -
         raise ValueError(f"outputs: {len(outputs)} paths for the {len(names)} products {names}")
     files = dict(zip(names, map(Path, outputs)))
     result = compute(config, threads)
-    attrs = provenance(config[FOLDER])
+    attrs = provenance(section_record(config, FOLDER))
     write_netcdf(result["cube"], files["cube.nc"], attrs)
     dyn = result["dynamic"]
     if dyn is None:  # an empty Dataset keeps the product list fixed

@@ -35,6 +35,7 @@ from rftcore.output.figures import triangle as figs
 from rftcore.output.figures.style import figure_files
 from rftcore.output.files import markdown_table, write_log, write_table, write_text
 from rftcore.output.netcdf import provenance, write_netcdf
+from rftcore.studies import section_record
 
 FOLDER = "triangle_pulled"
 
@@ -169,4 +170,4 @@ def run(config: dict, inputs: list, outputs: list, threads: int = 1, log=None) -
         segments_per_bar=int(section["segments_per_bar"]),
         medium=sand,
     )
-    return _write(dict(zip(names, map(Path, outputs))), datasets, sand, provenance(section), log)
+    return _write(dict(zip(names, map(Path, outputs))), datasets, sand, provenance(section_record(config, FOLDER)), log)

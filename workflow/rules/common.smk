@@ -17,10 +17,18 @@ except ConfigError as error:
     raise WorkflowError(str(error)) from None
 config.clear()
 config.update(_validated)
+# What the schema cannot see (each wheel the config names, built), also before any job: in the main process
+# only (each job re-reads this file; reading outline files there would cost every job its imports).
+if workflow.is_main_process:
+    _problems = studies.config_problems(config)
+    if _problems:
+        raise WorkflowError("invalid config:\n" + "\n".join(_problems))
 
-# Snakemake does not see edits to an imported package: the version and git
-# revision go into params so that a code change reruns what it affects.
+# Snakemake does not see edits to an imported package: the version and a digest of the package's sources and
+# data go into params, so that a code change reruns what it affects (and a config or docs edit does not). The git
+# revision is what the results record (provenance), not what decides a rerun.
 ENGINE_VERSION = rftcore.__version__
+CODE_DIGEST = studies.code_digest()
 GIT_REVISION = studies.revision()
 SWEEP_STUDIES = [s for s in STUDY_DESIGNS if s in config]
 # A medium file's or an outline file's contents, not only its name, decide what reruns.

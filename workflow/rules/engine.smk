@@ -4,7 +4,7 @@ rule engine_check:
         study_outputs("engine_check"),
     params:
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     benchmark:
         "results/benchmarks/engine_check.tsv",
     log:

@@ -9,7 +9,7 @@ rule report:
     output:
         study_outputs("report"),
     params:
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     benchmark:
         "results/benchmarks/report.tsv",
     log:
@@ -22,6 +22,7 @@ rule archive:
     """Cubes, tables, figures, the resolved config, package versions and SHA-256 manifest in one tar.gz."""
     input:
         STUDY_TARGET_FILES,
+        [f"results/{study}/cube.nc" for study in SWEEP_STUDIES],
         rules.report.output,
     output:
         study_outputs("archive"),

@@ -10,7 +10,7 @@ rule stress_maps:
         section=lambda w: section_params("stress_maps"),
         medium=MEDIUM,
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     benchmark:
         "results/benchmarks/stress_maps.tsv",
     log:
@@ -95,7 +95,7 @@ rule scaling:
     params:
         section=lambda w: section_params("scaling"),
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/scaling.tsv",
@@ -113,7 +113,7 @@ rule triangle_pulled:
         section=lambda w: section_params("triangle_pulled"),
         medium=MEDIUM,
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     benchmark:
         "results/benchmarks/triangle_pulled.tsv",
     log:
@@ -147,7 +147,7 @@ rule experiments:
     params:
         section=lambda w: section_params("experiments"),
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/experiments.tsv",
@@ -166,7 +166,7 @@ rule animations:
     params:
         section=lambda w: section_params("animations"),
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     benchmark:
         "results/benchmarks/animations.tsv",
     log:
@@ -186,7 +186,7 @@ rule slip_curves:
         medium=MEDIUM,
         gravity=config["gravity"],
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/slip_curves.tsv",
@@ -207,7 +207,7 @@ rule rft3d:
         medium=MEDIUM,
         gravity=config["gravity"],
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: 1
     benchmark:
         "results/benchmarks/rft3d.tsv",
@@ -228,7 +228,7 @@ rule convergence:
         medium=MEDIUM,
         gravity=config["gravity"],
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/convergence.tsv",
@@ -248,7 +248,7 @@ rule optimise:
     params:
         section=lambda w: section_params("optimise"),
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     benchmark:
         "results/benchmarks/optimise.tsv",
     log:
@@ -268,7 +268,7 @@ rule design_map:
         solver=lambda w: section_params("solver"),
         medium=MEDIUM,
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/design_map.tsv",
@@ -290,7 +290,7 @@ rule uncertainty:
         length_study=lambda w: section_params("length_study"),
         mass_study=lambda w: section_params("mass_study"),
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/uncertainty.tsv",
@@ -311,7 +311,7 @@ rule media:
         solver=config["solver"],
         gravity=config["gravity"],
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/media.tsv",
@@ -333,7 +333,7 @@ rule rate_effects:
         medium=MEDIUM,
         gravity=config["gravity"],
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/rate_effects.tsv",
@@ -356,7 +356,7 @@ rule wheel_sweeps:
         medium=MEDIUM,
         gravity=config["gravity"],
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: workflow.cores
     benchmark:
         "results/benchmarks/wheel_sweeps.tsv",

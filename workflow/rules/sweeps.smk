@@ -8,7 +8,7 @@ rule warm_numba_cache:
         "results/engine/numba_cache_ready.txt",
     params:
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     benchmark:
         "results/benchmarks/warm_numba_cache.tsv",
     log:
@@ -30,7 +30,7 @@ rule sweep_chunk:
         points=lambda w: chunk_params(w.study),
         chunk_size=config["chunk_size"],
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     threads: config["threads_per_job"]
     benchmark:
         "results/benchmarks/{study}/chunk_{chunk}.tsv",
@@ -54,7 +54,7 @@ rule sweep_cube:
     params:
         study=lambda w: study_params(w.study),
         version=ENGINE_VERSION,
-        git=GIT_REVISION,
+        code=CODE_DIGEST,
     benchmark:
         "results/benchmarks/{study}/cube.tsv",
     log:
