@@ -172,7 +172,12 @@ def test_ctrl_c_stops_a_threaded_sweep_at_the_next_points_and_writes_nothing(tmp
     cmd = [sys.executable, "-m", "rftcore.cli", "sweep", "grousered", "--radius", "0.1", "--grousers", "12",
            "--grouser-height", "0.01", "--grouser-thickness", "0.005", "--tread-width", "0.15", "--mass",
            "5,10,20,40", "--omega", "1:4:0.1", "--threads", "2", "--output", str(out)]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    # SIGINT as a terminal delivers it, even where this test runs in the background (which ignores SIGINT, and a
+    # Python started that way keeps ignoring it)
+    restore = lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)  # noqa: E731
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path, preexec_fn=restore
+    )
     err, started = [], threading.Event()
 
     def read():
