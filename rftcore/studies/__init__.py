@@ -88,7 +88,7 @@ def config_problems(config: dict) -> list[str]:
     for where, spec in wheels:
         try:
             design_geometry(spec, where)
-        except ValueError as exc:  # an outline file's errors too (OutlineError)
+        except (ValueError, TypeError, OSError) as exc:  # an outline file's errors too (OutlineError, unreadable)
             problems.append(str(exc) if where in str(exc) else f"{where}: {exc}")
     return problems
 
