@@ -114,7 +114,7 @@ def compute(config: dict, threads: int = 1) -> dict:
 
 def _stacked(cubes: list[xr.Dataset], design: tuple) -> xr.Dataset:
     """The designs' curves along ``design``: each variable keeps its units and long name (the first design's,
-    which every design shares); the per-design global attributes (outer radius) are dropped."""
+    which every design shares); the per-design global attributes (the design, its width) are dropped."""
     cube = xr.concat(cubes, dim="design", combine_attrs="override").assign_coords(design=design)
     cube.attrs = {}
     return cube
