@@ -1616,6 +1616,7 @@ def _optimise(sub, args) -> int:
             "value": _json_value(found.value),
             "result": {k: _design_json(problem, k, v) for k, v in (found.row or {}).items()},
             "n_evaluations": found.n_evaluations,
+            "n_infeasible": found.n_infeasible,
         }
         ok = found.x is not None
         if args.bands:
@@ -1645,7 +1646,7 @@ def _optimise(sub, args) -> int:
         deg = f" ({value / DEG:.4f} deg)" if problem.variables[name][0] == "rad" else ""
         print(f"{name:<22}{value:.6g}{deg}")
     print(f"{args.objective:<22}{found.value:.6g} {dopt.OBJECTIVES[args.objective][2]}")
-    print(f"simulations           {found.n_evaluations}")
+    print(f"simulations           {found.n_evaluations} ({found.n_infeasible} infeasible)")
     if args.bands:
         print("bands from the sand's scale factor (chi = 1.26 +- 0.14, eq. 1.5; the search at five chi quantiles):")
         print(f"{'':<22}{'nominal':>12}{'68% low':>12}{'68% high':>12}{'95% low':>12}{'95% high':>12}  monotone")

@@ -5,7 +5,8 @@ import math
 
 import pytest
 
-from rftcore.analysis.design_map import design_map, regret_rows
+from rftcore.analysis.design_map import design_map, regret_rows, unsure
+from rftcore.analysis.design_optimisation import DesignProblem, optimise
 from rftcore.api.settings import Conditions, SolverSettings
 from rftcore.api.simulation import simulate
 from rftcore.model.geometry import four_spoke
@@ -55,6 +56,22 @@ def test_regret_rows_flag_the_threshold(moon_and_earth):
     assert row["fixed_loses_more_than_threshold"] == (row["regret_v_percent"] > 10 or row["regret_cot_percent"] > 10)
     (strict,) = regret_rows(ds, threshold=1e-9)
     assert strict["fixed_loses_more_than_threshold"]
+
+
+def test_conditions_whose_searches_meet_many_failed_designs_are_marked_unsure(moon_and_earth):
+    # the Moon at 7.4 rad/s, 30 kg: the four-spoke hops, and most angles have no steady state
+    ds = design_map([7.4], [30.0], [0.0], [1.62], solver=SOLVER)
+    one = ds.squeeze()
+    c = Conditions(omega=7.4, mass=30.0, width=0.01, gravity=1.62)
+    problem = DesignProblem("four-spoke", {"bend_angle": (45 * DEG, 315 * DEG)}, c, {"length": 0.25}, SOLVER)
+    for objective, name in (("v", "infeasible_v"), ("cost_of_transport", "infeasible_cot")):
+        found = optimise(problem, objective, 20)
+        assert int(one[name]) == found.n_infeasible == int((found.history["feasible"] == 0).sum())
+    (row,) = regret_rows(ds)
+    assert row["searches_infeasible"] == int(one["infeasible_v"]) + int(one["infeasible_cot"])
+    assert row["searches_infeasible"] > 0.1 * int(one["simulations"]) and row["best_angles_unsure"]
+    earth = moon_and_earth[1]
+    assert not bool(unsure(earth).squeeze()) and not regret_rows(earth)[0]["best_angles_unsure"]
 
 
 def test_bad_grid_names_the_field():

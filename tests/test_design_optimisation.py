@@ -181,6 +181,54 @@ def test_failed_designs_are_infeasible_never_a_crash():
     assert pareto_front(problem, population=6, generations=2).sizes["front"] == 0
 
 
+def test_a_design_a_few_ulp_from_one_simulated_is_that_one():
+    problem = DesignProblem("four-spoke", {"bend_angle": THETA}, Conditions(omega=5.0, mass=68.0, width=0.01))
+    evaluator = Evaluator(problem)
+    x = 160 * DEG
+    (first,) = evaluator([[x]])
+    nearby = [np.nextafter(x, math.inf), np.nextafter(np.nextafter(x, -math.inf), -math.inf), x * (1 + 4e-16)]
+    assert all(r is first for r in evaluator(np.array(nearby)[:, None]))
+    assert evaluator.n_evaluations == 1 and first["bend_angle"] == x
+    (moved,) = evaluator([[x + 1e-9 * (THETA[1] - THETA[0])]])  # far above the rounding: a new design
+    assert evaluator.n_evaluations == 2 and moved is not first
+
+
+def test_a_failed_design_beside_the_optimum_does_not_mislead_the_search():
+    # L = 1 m at 84% of zeta (a chi node of the uncertainty study): Brent's third probe, 157.08 deg, has no steady
+    # state while 157.08 + 0.002 deg is ok.  Scored as infeasible, it made Brent give up the faster side and stop
+    # at 151.0 deg, v 8.6278 m/s, 0.72% below a 1 deg scan's best (161 deg, 8.6897 m/s).
+    sand = GENERIC_SAND.with_zeta_hat(GENERIC_SAND.zeta_hat * 0.9004990670999377)
+    conditions = Conditions(omega=5.0, mass=68.0, width=0.01, medium=sand)
+    bounds = {"bend_angle": (90 * DEG, 270 * DEG)}
+    problem = DesignProblem("four-spoke", bounds, conditions, {"length": 1.0}, SolverSettings(averaging="exact"))
+    found = optimise(problem, "v", 20)
+    history = found.history
+    failed = np.flatnonzero(history["status"].values == "no_steady_state")
+    local = failed[history["stage"].values[failed] == "v: local"]
+    assert local.size and found.n_infeasible == failed.size
+    for i in local[local + 1 < history.sizes["evaluation"]]:  # each probed again, a resolution step (xatol) on
+        step = history["bend_angle"].values[i + 1] - history["bend_angle"].values[i]
+        assert abs(step) == pytest.approx(1e-5 * 180 * DEG, rel=1e-6)
+    scan = Evaluator(problem)(np.arange(155.0, 168.0, 1.0)[:, None] * DEG)
+    scan_best = max(r["v_avg"] for r in scan if r["feasible"])
+    assert found.value >= (1 - 1e-3) * scan_best and 155 * DEG < found.x["bend_angle"] < 168 * DEG
+
+
+def test_an_initial_grid_without_a_feasible_design_is_refined():
+    # a slip window that only angles between two grid points (150, 180 deg) meet: the search must still find it
+    conditions = Conditions(omega=5.2, mass=68.0, width=0.01)
+    bounds = {"bend_angle": (90 * DEG, 270 * DEG)}
+    free = DesignProblem("four-spoke", bounds, conditions, solver=SolverSettings(averaging="exact"))
+    edges = sorted(r["slip"] for r in Evaluator(free)([[160 * DEG], [170 * DEG]]))
+    problem = replace(free, slip_bounds=tuple(edges))
+    grid = Evaluator(problem)(np.linspace(90, 270, 7)[:, None] * DEG)
+    assert not any(r["feasible"] for r in grid)
+    found = optimise(problem, "v", 20)
+    assert found.x is not None and 158 * DEG < found.x["bend_angle"] < 172 * DEG
+    assert edges[0] <= found.row["slip"] <= edges[1]
+    assert "v: grid refined" in set(found.history["stage"].values) and found.n_evaluations <= 20
+
+
 def test_constraints_bound_the_optimum():
     conditions = Conditions(omega=5.0, mass=68.0, width=0.01)
     free = optimise(DesignProblem("four-spoke", {"bend_angle": THETA}, conditions), "v", 20)
@@ -582,6 +630,7 @@ def test_cli_optimise_json_matches_the_api(capsys):
     problem = DesignProblem("four-spoke", {"bend_angle": THETA}, Conditions(omega=5.2, mass=68.0, width=0.01))
     found = optimise(problem, "v", 20)
     assert code == 0 and doc["n_evaluations"] == found.n_evaluations <= 20
+    assert doc["n_infeasible"] == found.n_infeasible == int((found.history["feasible"] == 0).sum())
     assert doc["x"]["bend_angle"] == pytest.approx(found.x["bend_angle"], rel=1e-12) and doc["value"] == found.value
 
 

@@ -103,3 +103,25 @@ def test_chapter_3_bands_bracket_the_nominal_prediction():
     for key in ("v_inside_95", "power_inside_95", "power_inside_95_with_spread"):
         assert 0.0 <= row[key] <= 1.0
     assert row["power_band_half_width_percent"] > row["v_band_half_width_percent"] > 0
+
+
+def test_optimum_angle_bands_are_the_searches_at_each_node_with_their_failed_designs_counted():
+    from rftcore.analysis.design_optimisation import DesignProblem, optimise
+    from rftcore.analysis.uncertainty import optimum_angle_bands
+
+    solver = SolverSettings(averaging="exact")
+    rows = optimum_angle_bands("length", [1.0], length=0.25, mass=68.0, omegas=[5.0], solver=solver)
+    assert [r["angle"] for r in rows] == ["max_velocity", "max_power"]
+    for row, objective in zip(rows, ("v", "max_power")):
+        angles, infeasible = [], 0
+        for f in zeta_factors():
+            sand = GENERIC_SAND.with_zeta_hat(GENERIC_SAND.zeta_hat * f)
+            conditions = Conditions(omega=5.0, mass=68.0, width=0.01, medium=sand)
+            bounds = {"bend_angle": (90 * DEG, 270 * DEG)}
+            found = optimise(DesignProblem("four-spoke", bounds, conditions, {"length": 1.0}, solver), objective, 20)
+            angles.append(found.x["bend_angle"] / DEG)
+            infeasible += found.n_infeasible
+        assert row["nominal_deg"] == angles[2]
+        assert (row["low_95_deg"], row["high_95_deg"]) == (min(angles), max(angles))
+        assert row["searches_infeasible"] == infeasible
+    assert rows[0]["searches_infeasible"] > 0  # at L = 1 m the max-v searches meet designs without a steady state

@@ -114,13 +114,15 @@ def design_map(
         out["regret_v"][i] = 1.0 - fixed_v / best_v
         out["regret_cost_of_transport"][i] = fixed_cot / best_cot - 1.0
         out["simulations"][i] = by_v.n_evaluations + by_cot.n_evaluations + 1
+        out["infeasible_v"][i] = by_v.n_infeasible
+        out["infeasible_cot"][i] = by_cot.n_infeasible
     dims = tuple(axes)
     data = {}
     for name, (units, long_name) in VARIABLES.items():
         values = out[name].reshape(shape)
         data[name] = (
             dims,
-            values.astype(np.int64) if name == "simulations" else values,
+            values.astype(np.int64) if name in COUNTS else values,
             {"units": units, "long_name": long_name},
         )
     data["fixed_status"] = (dims, np.array(fixed_status).reshape(shape), {"long_name": "status of the fixed design"})
@@ -153,7 +155,22 @@ VARIABLES = {
     "regret_v": ("1", "v lost by the fixed design: 1 - v_fixed / v_best"),
     "regret_cost_of_transport": ("1", "cost of transport added by the fixed design: CoT_fixed / CoT_best - 1"),
     "simulations": ("1", "simulations spent on the condition"),
+    "infeasible_v": ("1", "infeasible designs met by the max-v search"),
+    "infeasible_cot": ("1", "infeasible designs met by the min-CoT search"),
 }
+#: The integer variables of the map.
+COUNTS = ("simulations", "infeasible_v", "infeasible_cot")
+#: A condition's best angles are unsure where its two searches found more than this share of their designs
+#: infeasible: the feasible angles are then fragmented, and a 7-point grid with a local search can miss the best
+#: one.  In the default map the searches of the 54 conditions that met at most one infeasible design agree with a
+#: 2.5 deg scan to 0.1%; the 8 that miss by more met 7-38 in about 41 (docs/design.md, "Known limits").
+UNSURE_INFEASIBLE_SHARE = 0.1
+
+
+def unsure(ds: xr.Dataset) -> xr.DataArray:
+    """Where the condition's best angles are unsure (:data:`UNSURE_INFEASIBLE_SHARE`)."""
+    share = (ds["infeasible_v"] + ds["infeasible_cot"]) / ds["simulations"]
+    return share > UNSURE_INFEASIBLE_SHARE
 
 
 def regret_rows(ds: xr.Dataset, threshold: float = 0.1) -> list[dict]:
@@ -178,6 +195,8 @@ def regret_rows(ds: xr.Dataset, threshold: float = 0.1) -> list[dict]:
                 "fixed_cot": float(one["fixed_cost_of_transport"]),
                 "regret_cot_percent": 100.0 * rc,
                 "fixed_status": str(one["fixed_status"].values),
+                "searches_infeasible": int(one["infeasible_v"]) + int(one["infeasible_cot"]),
+                "best_angles_unsure": bool(unsure(one)),
                 "fixed_loses_more_than_threshold": bool(rv > threshold or rc > threshold),
             }
         )

@@ -113,6 +113,14 @@ FIELDS = tuple(FIELD_ATTRS)
 EVALUATION_ATTRS = {"units": "1", "long_name": "evaluation number (order simulated)"}
 #: What an infeasible design scores in the (minimised) objective: finite, so that the searches stay well defined.
 INFEASIBLE_SCORE = 1.0e12
+#: Designs closer than this fraction of each variable's bounded range are one design (:meth:`Evaluator.key`):
+#: Nelder-Mead's unit box and a refined grid give back designs 1-4 ULP from ones simulated before, whose
+#: simulations would differ only by rounding (and, near a status threshold, in status).
+SAME_DESIGN_RTOL = 2.0**-36
+#: The statuses a search probes again a little moved (:func:`_search`): near the periodicity check's threshold a
+#: design's no_steady_state can flip with its last bits, and one such design in a bracket misleads Brent, which
+#: assumes one peak (docs/design.md, "Known limits").
+REPROBED_STATUSES = ("no_steady_state",)
 
 
 @dataclass(frozen=True)
@@ -325,20 +333,34 @@ class Evaluator:
         self.objectives = tuple(objectives)
         self.history: list[dict] = []
         self._seen: dict[tuple, dict] = {}
+        self._low, self._span = problem.low, problem.high - problem.low
         self.stage = "initial"
 
     @property
     def n_evaluations(self) -> int:
         return len(self.history)
 
+    def key(self, x) -> tuple:
+        """The design ``x`` (SI, ``names`` order) as the evaluator tells designs apart: each variable's place in its
+        bounds to :data:`SAME_DESIGN_RTOL`, so that a design a few ULP from one simulated before is that one."""
+        return tuple(round((float(v) - lo) / span / SAME_DESIGN_RTOL) for v, lo, span in zip(x, self._low, self._span))
+
+    def seen(self, x) -> bool:
+        """Whether the design ``x`` has been simulated (:meth:`key`)."""
+        return self.key(x) in self._seen
+
     def __call__(self, X) -> list[dict]:
-        """Rows (fields, ``status``, ``feasible``) of the designs ``X`` (n, k) in SI; new ones simulated at once."""
+        """Rows (fields, ``status``, ``feasible``) of the designs ``X`` (n, k) in SI; new ones simulated at once (a
+        design within :data:`SAME_DESIGN_RTOL` of one simulated before gets that one's row, its values included)."""
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
-        keys = [tuple(float(v) for v in x) for x in X]
-        new = list(dict.fromkeys(k for k in keys if k not in self._seen))
-        if new:
-            for key, row in zip(new, self._simulate(new)):
-                row.update({n: v for n, v in zip(self.problem.names, key)}, stage=self.stage)
+        keys = [self.key(x) for x in X]
+        first = {}  # each new key's first design, in order
+        for key, x in zip(keys, X):
+            if key not in self._seen:
+                first.setdefault(key, tuple(float(v) for v in x))
+        if first:
+            for key, design, row in zip(first, first.values(), self._simulate(list(first.values()))):
+                row.update({n: v for n, v in zip(self.problem.names, design)}, stage=self.stage)
                 row["evaluation"] = len(self.history)
                 self._seen[key] = row
                 self.history.append(row)
@@ -460,6 +482,7 @@ class Optimum:
     value: float
     row: dict | None
     n_evaluations: int
+    n_infeasible: int  # of the n_evaluations: many say the feasible set is fragmented, and the answer less sure
     history: xr.Dataset
 
 
@@ -571,15 +594,32 @@ def _search(evaluator: Evaluator, objective: str, budget: int, initial_grid=None
     evaluator.stage = f"{objective}: initial grid{where}"
     grid = _initial_grid(low, high, counts)
     scores = evaluator.scores(evaluator(design(grid)), objective)
+    # No feasible grid point (a slip window between grid points, say): halve the cells while the budget leaves a
+    # local search, so that the search does not start at the first point of an infeasible grid.
+    while np.all(scores >= INFEASIBLE_SCORE):
+        finer = tuple(2 * c - 1 for c in counts)
+        if evaluator.n_evaluations + int(np.prod(finer)) - int(np.prod(counts)) >= limit:
+            break
+        counts = finer
+        evaluator.stage = f"{objective}: grid refined{where}"
+        grid = _initial_grid(low, high, counts)
+        scores = evaluator.scores(evaluator(design(grid)), objective)
     best = grid[int(np.argmin(scores))]
     evaluator.stage = f"{objective}: local{where}"
+    reprobe = xatol * (high - low)  # how far a design is moved to be probed again: the search's own resolution
+
+    def row(x):  # the evaluated row of the continuous values x (_BudgetSpent for a new design beyond the budget)
+        full = design(x[None])
+        if not evaluator.seen(full[0]) and evaluator.n_evaluations >= limit:
+            raise _BudgetSpent
+        return evaluator(full)[0]
 
     def score(x):
-        x = design(np.clip(np.atleast_1d(x), low, high)[None])
-        key = tuple(float(v) for v in x[0])
-        if key not in evaluator._seen and evaluator.n_evaluations >= limit:
-            raise _BudgetSpent
-        return float(evaluator.scores(evaluator(x), objective)[0])
+        x = np.clip(np.atleast_1d(x), low, high)
+        r = row(x)
+        if r["status"] in REPROBED_STATUSES:  # probed again a resolution step inward: see REPROBED_STATUSES
+            r = row(np.where(x + reprobe <= high, x + reprobe, x - reprobe))
+        return float(evaluator.scores([r], objective)[0])
 
     steps = (high - low) / (np.array(counts) - 1)
     try:
@@ -623,6 +663,7 @@ def _optimum(evaluator: Evaluator, objective: str) -> Optimum:
         value=rows[i][name] if ok else math.nan,
         row=rows[i] if ok else None,
         n_evaluations=evaluator.n_evaluations,
+        n_infeasible=sum(not r["feasible"] for r in rows),
         history=evaluator.history_dataset(),
     )
 

@@ -115,7 +115,7 @@ def optimum_bands(
     and the density matched to a 2D sand (:meth:`Medium3D.matched`) to that sand's zeta.
 
     The nominal node (chi = 1.26, zeta factor 1) is the problem itself, so its answer is ``optimise(problem)``'s.
-    Returns {"objective", "probabilities", "nodes": [{chi, zeta_factor, x, value, n_evaluations}], "bands":
+    Returns {"objective", "probabilities", "nodes": [{chi, zeta_factor, x, value, n_evaluations, n_infeasible}], "bands":
     {variable or "value": band}}; a node without a feasible design gives NaN there (and NaN bands).
     """
     rows = []
@@ -129,7 +129,14 @@ def optimum_bands(
         found = optimise(node, objective, budget, progress=progress)
         x = found.x or {n: math.nan for n in problem.names}
         rows.append(
-            {"chi": chi, "zeta_factor": factor, "x": x, "value": found.value, "n_evaluations": found.n_evaluations}
+            {
+                "chi": chi,
+                "zeta_factor": factor,
+                "x": x,
+                "value": found.value,
+                "n_evaluations": found.n_evaluations,
+                "n_infeasible": found.n_infeasible,
+            }
         )
     bands = {n: band([r["x"][n] for r in rows], probabilities) for n in problem.names}
     bands["value"] = band([r["value"] for r in rows], probabilities)
@@ -154,7 +161,8 @@ def optimum_angle_bands(
 ) -> list[dict]:
     """The max-velocity and max-power angles of Tables 2.1 (``group`` "length") / 2.2 ("mass") with bands: at
     each node and value the continuous optimum (:func:`optimise`) within ``within_deg`` at each of ``omegas``,
-    averaged over the omegas (the thesis averages the grid's argmax over its omegas)."""
+    averaged over the omegas (the thesis averages the grid's argmax over its omegas); ``searches_infeasible``
+    counts the infeasible designs the row's searches met (all nodes and omegas)."""
     if group not in ("length", "mass"):
         raise ValueError(f"group = {group!r}: must be 'length' or 'mass'")
     factors = zeta_factors(probabilities)
@@ -175,11 +183,12 @@ def optimum_angle_bands(
             solver,
         )
         found = optimise(problem, objective, budget)
-        return found.x["bend_angle"] if found.x else math.nan
+        return (found.x["bend_angle"] if found.x else math.nan), found.n_infeasible
 
     objectives = ("v", "max_power")
     tasks = list(product(factors, values, omegas, objectives))
-    angles = np.array(parallel_map(one, tasks, threads)).reshape(len(factors), len(values), len(omegas), 2)
+    found = np.array(parallel_map(one, tasks, threads)).reshape(len(factors), len(values), len(omegas), 2, 2)
+    angles, infeasible = found[..., 0], found[..., 1]
     mean = np.nanmean(angles, axis=2) / DEG  # (node, value, objective)
     rows = []
     for j, value in enumerate(values):
@@ -192,6 +201,7 @@ def optimum_angle_bands(
                     "angle": name,
                     "thesis_deg": printed[column] if printed else math.nan,
                     **{f"{key}_deg" if key != "monotone" else key: v for key, v in b.items()},
+                    "searches_infeasible": int(infeasible[:, j, :, k].sum()),
                 }
             )
     return rows

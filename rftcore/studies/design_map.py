@@ -26,7 +26,7 @@ plus ``config["solver"]`` and ``config["medium"]``.
 
 from __future__ import annotations
 
-from rftcore.analysis.design_map import design_map, regret_rows
+from rftcore.analysis.design_map import UNSURE_INFEASIBLE_SHARE, design_map, regret_rows, unsure
 from rftcore.api.settings import solver_from_config
 from rftcore.model import media
 from rftcore.model.units import DEG
@@ -86,10 +86,14 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
         "",
         f"Conditions where the fixed design has no steady state (status): {unsteady_text or 'none'}.",
         "",
+        f"Best angles unsure (the searches found more than {100 * UNSURE_INFEASIBLE_SHARE:g}% of their designs "
+        f"infeasible, so the feasible angles are fragmented; `best_angles_unsure` in regret.csv): "
+        f"{sum(r['best_angles_unsure'] for r in rows)} of {len(rows)} conditions.",
+        "",
     ]
     write_text(path["loses.md"], "\n".join(lines))
     outdir = path["loses.md"].parent
-    design_map_figure(ds, outdir / FIGURES[0])
+    design_map_figure(ds, outdir / FIGURES[0], unsure(ds))
     regret_figure(ds, outdir / FIGURES[1], threshold)
     write_log(log, "\n".join(lines))
     return path

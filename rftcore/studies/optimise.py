@@ -82,6 +82,7 @@ def _row(case, omega, budget, grid_v, grid_design, found):
         "found_v_m_s": found.value,
         "found_design": fmt(found.x) if found.x else "none feasible",
         "simulations": found.n_evaluations,
+        "infeasible": found.n_infeasible,
         "budget": budget,
         "found_at_least_grid_best": bool(found.value >= grid_v),
         "gain_percent": 100.0 * (found.value / grid_v - 1.0),
@@ -156,6 +157,7 @@ def run(config: dict, inputs, outputs, threads: int = 1, log=None):
                 "found_design": f"{front.sizes['front']} front points, {dominated} dominated by a grid point, "
                 f"{noise} beyond the steady-state tolerance {four_spec.solver.steady_rtol:g}",
                 "simulations": int(front.attrs["n_evaluations"]),
+                "infeasible": int(front.attrs["n_infeasible"]),
                 "budget": "NSGA-II + 2 x 20 + polish",
                 "found_at_least_grid_best": noise == 0,
                 "gain_percent": 100.0 * (float(front["v_avg"].max()) / float(-grid_f[:, 0].min()) - 1.0),

@@ -48,8 +48,9 @@ def search_figure(searches: list[dict], stem, title=None):
 _LINESTYLES = ("-", "--", ":", "-.")
 
 
-def _map_panels(ds, rows, stem, title, threshold=None):
-    """Columns: gravity; x: omega; one line per mass (colour) and drawbar fraction (line style)."""
+def _map_panels(ds, rows, stem, title, threshold=None, unsure=None):
+    """Columns: gravity; x: omega; one line per mass (colour) and drawbar fraction (line style); a ring on each
+    point where ``unsure`` (a boolean DataArray over the conditions) is true."""
     n_g = ds.sizes["gravity"]
     fig, axes = new_figure(len(rows), n_g, width=4.2 * n_g, height=3.2 * len(rows), sharex=True)
     omega = ds["omega"].values
@@ -69,6 +70,9 @@ def _map_panels(ds, rows, stem, title, threshold=None):
                         ls=_LINESTYLES[j % len(_LINESTYLES)],
                         label=f"m {m:g} kg, DB {f:g} mg",
                     )
+                    if unsure is not None:
+                        ring = unsure.isel(gravity=c, mass=i, drawbar_fraction=j).values
+                        ax.plot(omega[ring], y[ring], ls="none", marker="o", ms=8, mfc="none", mec="k", mew=0.8)
             if threshold is not None:
                 ax.axhline(100 * threshold, color="k", lw=0.8, ls="--")
             if "fixed_bend_angle_deg" in ds.attrs and "angle" in name:
@@ -83,13 +87,16 @@ def _map_panels(ds, rows, stem, title, threshold=None):
     return save_figure(fig, stem)
 
 
-def design_map_figure(ds, stem):
-    """The best bend angle by max v and by min cost of transport against omega (dashed: the fixed design)."""
+def design_map_figure(ds, stem, unsure=None):
+    """The best bend angle by max v and by min cost of transport against omega (dashed: the fixed design; rings:
+    ``unsure``, conditions whose best angles are unsure)."""
     rows = [
         ("best_bend_angle_v", "bend angle of max v (deg)", RAD_TO_DEG),
         ("best_bend_angle_cot", "bend angle of min CoT (deg)", RAD_TO_DEG),
     ]
-    return _map_panels(ds, rows, stem, "condition-to-design map of the four-spoke (missing: no steady state)")
+    title = "condition-to-design map of the four-spoke (missing: no steady state"
+    title += "; ringed: unsure, the searches met many failed designs)" if unsure is not None else ")"
+    return _map_panels(ds, rows, stem, title, unsure=unsure)
 
 
 def regret_figure(ds, stem, threshold=0.1):
