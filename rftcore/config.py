@@ -43,7 +43,8 @@ def load_yaml(path) -> dict:
     return {} if data is None else data
 
 
-def _key(path) -> str:
+def config_key(path) -> str:
+    """A config path as messages name it: keys dotted, list entries by index (``wheel_sweeps.sweeps[0].wheel``)."""
     out = ""
     for part in path:
         out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
@@ -60,7 +61,7 @@ def _range_text(schema: dict) -> str:
 
 def _explain(error) -> str:
     """One line naming the key, its value and what is allowed."""
-    key = _key(error.absolute_path)
+    key = config_key(error.absolute_path)
     v, val = error.validator, error.validator_value
     if v == "additionalProperties":
         allowed = sorted(error.schema.get("properties", {}))
@@ -163,7 +164,7 @@ def _non_finite(value, path, problems, root=None):
         sub = _schema_at(root, path) if root is not None else {}
         bounded = any(k in sub for k in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"))
         problems.append(
-            f"{_key(path)} = {value!r}: must be a finite number" + (f" in {_range_text(sub)}" if bounded else "")
+            f"{config_key(path)} = {value!r}: must be a finite number" + (f" in {_range_text(sub)}" if bounded else "")
         )
 
 
@@ -199,15 +200,15 @@ def grid_size(spec) -> int | None:
 def _grid_problems(value, path, problems):
     if isinstance(value, dict) and {"start", "stop", "step"} <= set(value):
         if value["stop"] < value["start"]:
-            problems.append(f"{_key(path)} = {value!r}: stop must be >= start")
+            problems.append(f"{config_key(path)} = {value!r}: stop must be >= start")
         elif (grid_size(value) or 0) > MAX_GRID_VALUES:
             problems.append(
-                f"{_key(path)} = {value!r}: gives {grid_size(value)} values; a grid has at most "
+                f"{config_key(path)} = {value!r}: gives {grid_size(value)} values; a grid has at most "
                 f"{MAX_GRID_VALUES} values"
             )
     elif isinstance(value, list) and len(value) > 1 and all(isinstance(v, (int, float)) for v in value):
         if any(b <= a for a, b in zip(value[:-1], value[1:])):
-            problems.append(f"{_key(path)} = {value!r}: grid values must be strictly increasing")
+            problems.append(f"{config_key(path)} = {value!r}: grid values must be strictly increasing")
 
 
 GRID_KEYS = {
@@ -248,7 +249,7 @@ def _step_grid_bounds(config: dict, schema: dict, root: dict, path, problems):
                 )
                 if not (lo_ok and hi_ok):
                     problems.append(
-                        f"{_key(path + [name, end])} = {x!r}: must be in {_range_text(items)}"
+                        f"{config_key(path + [name, end])} = {x!r}: must be in {_range_text(items)}"
                         + (f" ({sub['description']})" if sub.get("description") else "")
                     )
         elif isinstance(value, dict) and "properties" in sub:
@@ -294,20 +295,20 @@ def _semantic_problems(config: dict, schema: dict) -> list[str]:
                 "nominal sand and the 68% band's edges; 0.025 and 0.975 add the 95% band)"
             )
         if section == "wheel_sweeps":
-            for entry in body.get("sweeps", []):
+            for i, entry in enumerate(body.get("sweeps", [])):
                 if not isinstance(entry, dict):
                     continue
                 if entry.get("model", "rft2d") == "rft3d":
                     if entry.get("periods", "auto") != "auto":
                         problems.append(
-                            f"wheel_sweeps.sweeps[{entry.get('name')}].periods = {entry['periods']!r}: applies to "
+                            f"{config_key((section, 'sweeps', i, 'periods'))} = {entry['periods']!r}: applies to "
                             "model rft2d only (the 3D law averages whole tread periods; drop it)"
                         )
                     continue
                 for key in ("slip_angle_deg", "plate_thickness"):
                     if key in entry:
                         problems.append(
-                            f"wheel_sweeps.sweeps[{entry.get('name')}].{key} = {entry[key]!r}: applies to model rft3d "
+                            f"{config_key((section, 'sweeps', i, key))} = {entry[key]!r}: applies to model rft3d "
                             "only (give model: rft3d, or drop it)"
                         )
         for key in NAMED_ENTRIES.get(section, ()):

@@ -90,12 +90,12 @@ def test_matlab_style_grid_includes_stop_only_when_it_lands():
         ),
         (
             lambda c: c["wheel_sweeps"]["sweeps"][0].update(slip_angle_deg=10.0),
-            "wheel_sweeps.sweeps[grousered_rim].slip_angle_deg = 10.0",
+            "wheel_sweeps.sweeps[0].slip_angle_deg = 10.0",
             "applies to model rft3d only",
         ),
         (
             lambda c: c["wheel_sweeps"]["sweeps"][1].update(periods=6),
-            "wheel_sweeps.sweeps[grousered_rim_3d].periods = 6",
+            "wheel_sweeps.sweeps[1].periods = 6",
             "applies to model rft2d only",
         ),
         (

@@ -420,8 +420,8 @@ def test_config_problems_name_a_wheel_size_typed_in_millimetres():
     designs[1] = {**designs[1], "tread_width": 160.0}
     problems = studies.config_problems(config)
     assert len(problems) == 2
-    assert problems[0].startswith("slip_curves.designs[cylinder]: the wheel's outer radius = 130 m: must be at most")
-    assert problems[1].startswith("slip_curves.designs[four_spoke_160].tread_width = 160 m: must be at most 10 m")
+    assert problems[0].startswith("slip_curves.designs[0]: the wheel's outer radius = 130 m: must be at most")
+    assert problems[1].startswith("slip_curves.designs[1].tread_width = 160 m: must be at most 10 m")
     assert all("mm" in p for p in problems)
 
 
@@ -438,7 +438,7 @@ def test_config_problems_name_a_wheel_size_typed_in_millimetres():
                     "designs": [{"name": "bad", "design": "polar", "r": "0.1*(1+cos(phi", "tread_width": 0.1}]
                 }
             },
-            "slip_curves.designs[bad].r: expected ')'",
+            "slip_curves.designs[0].r: expected ')'",
         ),
         (
             {

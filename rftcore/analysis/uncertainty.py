@@ -115,8 +115,8 @@ def optimum_bands(
     and the density matched to a 2D sand (:meth:`Medium3D.matched`) to that sand's zeta.
 
     The nominal node (chi = 1.26, zeta factor 1) is the problem itself, so its answer is ``optimise(problem)``'s.
-    Returns {"objective", "probabilities", "nodes": [{chi, zeta_factor, x, value, n_evaluations, n_infeasible}], "bands":
-    {variable or "value": band}}; a node without a feasible design gives NaN there (and NaN bands).
+    Returns {"objective", "probabilities", "nodes": [{chi, zeta_factor, x, value, n_evaluations, n_infeasible}],
+    "bands": {variable or "value": band}}; a node without a feasible design gives NaN there (and NaN bands).
     """
     rows = []
     sand = problem.conditions.medium

@@ -74,6 +74,7 @@ def config_problems(config: dict) -> list[str]:
     config names is built (a formula that does not parse, an outline file missing or self-intersecting, a design
     without one of its parameters, a size beyond ``MAX_WHEEL_SIZE``: typed in mm), and MP4 animations without
     ffmpeg.  The workflow refuses a config with any, before any job."""
+    from rftcore.config import config_key
     from rftcore.model.outlines import design_geometry
     from rftcore.model.validation import check_wheel_size
 
@@ -85,7 +86,7 @@ def config_problems(config: dict) -> list[str]:
     problems = []
     for section, (key, field) in entries.items():
         for i, entry in enumerate(config.get(section, {}).get(key, [])):
-            name = f"{section}.{key}[{entry.get('name', i)}]"
+            name = config_key((section, key, i))
             where = name + (f".{field}" if field else "")
             try:
                 geometry = design_geometry(entry[field] if field else entry, where)

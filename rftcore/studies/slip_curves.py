@@ -32,7 +32,7 @@ import numpy as np
 import xarray as xr
 
 from rftcore.analysis.slip_curves import as_curves, design_slip_curves
-from rftcore.config import grid
+from rftcore.config import config_key, grid
 from rftcore.model import media, outlines
 from rftcore.output.figures.slip_curves import slip_curve_figure
 from rftcore.output.figures.style import figure_files
@@ -49,9 +49,9 @@ def products(config: dict) -> list[str]:
     return ["cube.nc", "dynamic.nc", "summary.csv", *figure_files(*(f"{n}_slip_curves" for n in names))]
 
 
-def design_geometry(spec: dict):
-    """The geometry of one entry of ``designs`` (any design, the user's own outlines too)."""
-    return outlines.design_geometry(spec, "slip_curves.designs")
+def design_geometry(spec: dict, where: str = f"{FOLDER}.designs"):
+    """The geometry of one entry of ``designs`` (any design, the user's own outlines too); errors name ``where``."""
+    return outlines.design_geometry(spec, where)
 
 
 def compute(config: dict, threads: int = 1) -> dict:
@@ -63,8 +63,8 @@ def compute(config: dict, threads: int = 1) -> dict:
     loads = np.asarray(section["loads_N"], dtype=np.float64)
     dynamic_slips = list(section["dynamic_slips"])
     cubes, dyns, groups, radii = [], [], {}, []
-    for spec in section["designs"]:
-        g = design_geometry(spec)
+    for i, spec in enumerate(section["designs"]):
+        g = design_geometry(spec, config_key((FOLDER, "designs", i)))
         res = design_slip_curves(
             g,
             loads,

@@ -33,7 +33,7 @@ from dataclasses import replace
 
 from rftcore.api.cubes import condition_cube
 from rftcore.api.settings import SOLID_CONTACT_SMOOTHING, Conditions, solver_from_config
-from rftcore.config import grid
+from rftcore.config import config_key, grid
 from rftcore.model import media, outlines
 from rftcore.model.media3d import Medium3D
 from rftcore.model.mesh import extruded
@@ -55,7 +55,7 @@ def products(config: dict) -> list[str]:
 
 def sweep_cube(entry: dict, config: dict, threads: int = 1):
     """The cube of one entry of ``sweeps``."""
-    where = f"{FOLDER}.sweeps[{entry['name']}].wheel"
+    where = config_key((FOLDER, "sweeps", config[FOLDER]["sweeps"].index(entry), "wheel"))
     geometry = outlines.design_geometry(entry["wheel"], where)
     solver = solver_from_config(config["solver"])
     smoothing = entry.get("contact_smoothing", SOLID_CONTACT_SMOOTHING if geometry.solid else 0.0)
