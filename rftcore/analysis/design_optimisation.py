@@ -9,7 +9,9 @@ infeasible: it never wins and never raises.
 
 - :func:`optimise`: one objective (max v, min P, min cost of transport, max drawbar pull at a slip).  A batched
   initial grid over the bounds (bounds included), then SciPy's bounded Brent search (one variable) or bounded
-  Nelder-Mead (several) from the best initial design; the best design evaluated is the answer.  Deterministic:
+  Nelder-Mead (several) from the best initial design; the best design evaluated is the answer.  Where no grid
+  point is feasible the grid is refined first; a local probe that ends ``no_steady_state`` is probed again a
+  resolution step away (:data:`REPROBED_STATUSES`).  Deterministic:
   no random numbers.  An integer variable (:data:`INTEGER_VARIABLES`: the number of grousers) is searched
   exhaustively: the continuous search runs at each of its values in the bounds.
 - :func:`pareto_front`: two objectives (v against P or cost of transport) with pymoo's NSGA-II, seeded; the front
