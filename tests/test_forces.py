@@ -1,6 +1,7 @@
 """The Numba right-hand side against the NumPy twin of eqs. 1.9-1.16, and the force limits."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -29,12 +30,22 @@ def numba_rhs(t, state, args):
     return out
 
 
+def uneven_bars():
+    """The four-spoke with one straight bar split into segments of two lengths (as an outline's edge may be): the
+    chunk is then not straight, and each segment's own length must enter its force."""
+    g = four_spoke(200 * DEG, 0.25)
+    length = g.length.copy()
+    length[:45] *= np.where(np.arange(45) % 2 == 0, 1.2, 0.8)  # bar 0: 45 segments of one attack angle
+    return replace(g, design="uneven bars", length=length)
+
+
 CASES = [
     (four_spoke(150 * DEG, 0.1), Conditions(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)),
     (four_spoke(250 * DEG, 0.25), Conditions(omega=5.0, mass=68.0, width=0.05, drawbar=-3.0, spring_mass=2.0)),
     (triangle_wheel(0.4, 1.0, 0.15), Conditions(omega=4.0, mass=68.0, width=0.05)),
     (superball(0.5, 0.2, 120), Conditions(omega=2.0, mass=20.0, width=0.1)),
     (superball(2.5, 0.2, 120), Conditions(omega=2.0, mass=20.0, width=0.1, gravity=1.62)),
+    (uneven_bars(), Conditions(omega=5.0, mass=68.0, width=0.05)),
 ]
 
 
@@ -86,7 +97,10 @@ def test_segment_chunks_cover_the_wheel_and_bound_their_midpoints(geometry):
     for q in range(len(sizes)):
         x, z = geometry.x[edges[q] : edges[q + 1]], geometry.z[edges[q] : edges[q + 1]]
         assert np.all(np.hypot(x - bounds[q, 0], z - bounds[q, 1]) <= bounds[q, 2])
-    if geometry.design in ("four-spoke", "triangle") and geometry.parameters["segments_per_bar"] >= CHUNK_MIN:
+    if geometry.design == "uneven bars":  # one attack angle, two lengths: not a straight chunk
+        uneven = edges[:-1] < 45
+        assert np.all(bounds[uneven, 3] == 0.0) and np.all(bounds[~uneven, 3] == 1.0)
+    elif geometry.design in ("four-spoke", "triangle") and geometry.parameters["segments_per_bar"] >= CHUNK_MIN:
         np.testing.assert_array_equal(sizes, geometry.parameters["segments_per_bar"])  # one chunk per bar
 
 
@@ -141,6 +155,25 @@ def test_buried_wheel_feels_force():
     d = numba_rhs(0.0, np.array([0.0, -0.1, 0.0, -0.05, 0.0]), kernel_args(geometry, conditions))
     assert d[1] > 0  # sand pushes a sinking wheel up
     assert d[4] > 0  # and resists its rotation: energy is dissipated
+
+
+def test_a_segment_at_rest_takes_gamma_pi():
+    """|v| = 0 (a plate at rest, not turning): MATLAB's atan(0/0) is NaN, the kernel takes gamma = pi (the v_x >= 0
+    branch of eq. 1.13 with atan(0) = 0), so the force is alpha(beta = 0, gamma = pi) L W depth."""
+    from reference import alpha_numpy
+
+    from rftcore.model.geometry import WheelGeometry
+
+    one = np.array([0.0])
+    plate = WheelGeometry("plate", one, one, one, np.array([0.05]), one, one, False, 0.05, 0.025)
+    conditions = Conditions(omega=1e-300, mass=2.0, width=0.05)  # omega r underflows: the plate is at rest
+    depth = 0.02
+    out = numba_rhs(0.0, np.array([0.0, 0.0, 0.0, -depth, 0.0]), kernel_args(plate, conditions))
+    ax, az = alpha_numpy(0.0, math.pi)
+    area_depth = 0.05 * conditions.width * depth
+    assert ax < 0 < az  # at rest the sand pushes the plate back and up: gamma = pi, not 0
+    np.testing.assert_allclose(out[0] * conditions.mass, ax * area_depth, rtol=1e-12)
+    np.testing.assert_allclose((out[1] + 9.81) * conditions.mass, az * area_depth, rtol=1e-12)
 
 
 def test_superball_trailing_faces_feel_no_force():

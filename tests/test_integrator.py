@@ -11,8 +11,19 @@ from rftcore import Conditions, SolverSettings, simulate
 from rftcore.api.packing import pack
 from rftcore.api.trajectory import run_path
 from rftcore.kernels.batch import run_trajectory
-from rftcore.kernels.integrator import _BI, _lowest_depth
-from rftcore.kernels.layout import M_T, N_SOLVER, S_ATOL, S_MAX_STEPS, S_REFINE, S_RTOL, S_T_END, S_Z_FLOOR
+from rftcore.kernels.integrator import _A, _B, _BI, _C, _E, _error_norm, _lowest_depth
+from rftcore.kernels.layout import (
+    M_IDEPTH,
+    M_IZ,
+    M_T,
+    N_SOLVER,
+    S_ATOL,
+    S_MAX_STEPS,
+    S_REFINE,
+    S_RTOL,
+    S_T_END,
+    S_Z_FLOOR,
+)
 from rftcore.model.geometry import WheelGeometry
 
 
@@ -20,6 +31,37 @@ def test_continuous_extension_ends_on_the_fifth_order_step():
     # ntrp45 at s = 1 must reproduce ynew = y + h sum b_j K_j
     b = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
     np.testing.assert_allclose(_BI.sum(axis=1), b, atol=1e-15)
+
+
+def test_the_tableau_meets_the_dormand_prince_order_conditions():
+    # Dormand & Prince (1980), the tableau of ode45: row sums give the nodes, the 5th-order weights integrate
+    # c^k exactly for k <= 4 and (b . A c) = 1/6, and the 4th-order weights b - E (with the FSAL stage at c = 1)
+    # integrate c^k for k <= 3, so E sums to 0
+    A = np.zeros((7, 7))
+    A[:6, :5] = _A
+    A[6, :6] = _B  # the 7th stage is the step's end (first same as last)
+    c = np.append(_C, 1.0)
+    np.testing.assert_allclose(A.sum(axis=1), c, atol=1e-15)
+    b5 = np.append(_B, 0.0)
+    for k in range(5):
+        assert b5 @ c**k == pytest.approx(1.0 / (k + 1), abs=1e-15)
+    assert b5 @ (A @ c) == pytest.approx(1.0 / 6.0, abs=1e-15)
+    assert b5 @ (A @ c**2) == pytest.approx(1.0 / 12.0, abs=1e-15)
+    assert b5 @ (c * (A @ c)) == pytest.approx(1.0 / 8.0, abs=1e-15)
+    b4 = b5 - _E
+    for k in range(4):
+        assert b4 @ c**k == pytest.approx(1.0 / (k + 1), abs=1e-15)
+    assert _E.sum() == pytest.approx(0.0, abs=1e-16)
+
+
+def test_error_norm_is_odes45_weighted_max_norm():
+    rng = np.random.default_rng(45)
+    for _ in range(200):
+        y, ynew = rng.normal(0, 1, (2, 5)) * 10.0 ** rng.uniform(-8, 2, (2, 5))
+        K = rng.normal(0, 1, (7, 5))
+        threshold = 10.0 ** rng.uniform(-6, 0)
+        twin = np.max(np.abs(_E @ K) / np.maximum(np.maximum(np.abs(y), np.abs(ynew)), threshold))
+        assert _error_norm(y, ynew, K, threshold) == pytest.approx(twin, rel=1e-12)
 
 
 @pytest.mark.parametrize("n_body", [1, 3, 4, 7, 12, 201])
@@ -104,3 +146,14 @@ def test_trajectory_markers_are_upward_crossings(mars_earth):
     assert np.all(np.abs(vz_at) < 1e-3)
     # one marker per quarter turn at theta = 150 deg (model notes)
     np.testing.assert_allclose(np.diff(ev_t)[2:], (math.pi / 2) / conditions.omega, rtol=1e-3)
+    # the markers' integrals of the axle height and of the lowest point's depth (the sinkage averages, eqs.
+    # 1.17-1.20 for z) are the trapezoid rule over the output points, read at the marker time
+    depth = np.array(
+        [_lowest_depth(ti, yi, geometry.vertices[:, 0].copy(), geometry.vertices[:, 1].copy(), conditions.omega)
+         for ti, yi in zip(t, y)]
+    )  # fmt: skip
+    for column, f in ((M_IZ, y[:, 3]), (M_IDEPTH, depth)):
+        integral = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(t) * (f[1:] + f[:-1]))])
+        for markers in (lin, ev):
+            scale = np.abs(integral).max()
+            np.testing.assert_allclose(markers[:, column], np.interp(markers[:, M_T], t, integral), atol=1e-12 * scale)

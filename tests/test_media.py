@@ -1,6 +1,7 @@
 """RFT fits (eqs. 1.3-1.4, Table 1.1): values, symmetries, and agreement with the NumPy twin."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -129,3 +130,42 @@ def test_generic_shape_fitted_to_li_poppy_fits_falls_below_agarwal_rft_constants
     assert zeta == pytest.approx(best_zeta, abs=1e-4)
     _, az = poppy.alpha(0.0, math.pi / 2, 9.81)
     assert zeta < az / 1e6 < agarwal
+
+
+def test_every_one_of_the_24_coefficients_enters_as_eqs_1_3_and_1_4_say():
+    # a catalogue file sets nine terms, but Medium takes full (3, 2) tables: the kernel's regrouping of the sums
+    # (fit_basis) must be right for the other fifteen too
+    beta = rng.uniform(-math.pi / 2, math.pi / 2, 500)
+    gamma = rng.uniform(-math.pi / 2, 3 * math.pi / 2, 500)
+    for _ in range(5):
+        tables = {key: rng.normal(0.0, 0.2, (3, 2)) for key in "ABCD"}
+        tables["A"][1, 0] = 1.0 + abs(tables["A"][:, 0].sum() + tables["B"][:, 1].sum())  # resists a plate pushed down
+        medium = Medium("random", *(tables[k] for k in "ABCD"))
+        twin = {k: {(m - 1, n): tables[k][m, n] for m in range(3) for n in range(2)} for k in "ABCD"}
+        ax, az = medium.alpha(beta, gamma, 3.71)
+        rx, rz = alpha_numpy(beta, gamma, 3.71, table=twin)
+        np.testing.assert_allclose(ax, rx, rtol=0, atol=1e-12 * np.abs(rx).max())
+        np.testing.assert_allclose(az, rz, rtol=0, atol=1e-12 * np.abs(rz).max())
+
+
+def test_zeta_carries_the_density_of_eq_2_9():
+    from rftcore.model.media import medium_from_record
+
+    dense = replace(GENERIC_SAND, density=2.0)
+    assert dense.zeta(3.71) == 2.0 * GENERIC_SAND.zeta(3.71)
+    beta, gamma = rng.uniform(-1.5, 1.5, 50), rng.uniform(-1.5, 4.5, 50)
+    for a, b in zip(dense.alpha(beta, gamma, 9.81), GENERIC_SAND.alpha(beta, gamma, 9.81)):
+        np.testing.assert_allclose(a, 2.0 * b, rtol=1e-14)
+    # a file's scale factor is zeta at its scale gravity, whatever the density: zeta_hat = scale / (g rho)
+    record = {
+        "name": "dense",
+        "coefficient_order": ["A00", "A10", "B11", "B01", "B-11", "C11", "C01", "C-11", "D10"],
+        "coefficients": [0.206, 0.169, 0.212, 0.358, 0.055, -0.124, 0.253, 0.007, 0.088],
+        "source": "test",
+        "scale_factor": 3.0,
+        "scale_gravity": 3.71,
+        "density": 1.5,
+    }
+    medium = medium_from_record(record)
+    assert medium.zeta(3.71) == pytest.approx(3.0, rel=1e-15) and medium.density == 1.5
+    assert medium.zeta(9.81) == pytest.approx(3.0 * 9.81 / 3.71, rel=1e-15)
