@@ -297,7 +297,8 @@ def test_plate_load_equals_the_plate_response_times_depth_and_area():
     mesh_loads(state, 0.0, cx, zeros, zeros, zeros, zeros, -np.ones(2), np.full(2, 0.01), COEFFICIENTS,
                MEDIUM.xi_n(), MEDIUM.mu_surf, 0.0, 1, 2 * math.pi, out)  # fmt: skip
     assert out[0, L3_FZ] == pytest.approx(MEDIUM.xi_n() * 0.87574 * 0.05 * 0.02, rel=1e-12)
-    assert out[0, L3_FX] == 0.0 and out[0, L3_MX] == 0.0 and out[0, L3_MZ] == 0.0
+    # no other component (to rounding: a phase of one whole tread period leaves sin(2 pi) ~ -2.4e-16 in the pose)
+    assert max(abs(out[0, L3_FX]), abs(out[0, L3_MX]), abs(out[0, L3_MZ])) <= 1e-12 * abs(out[0, L3_FZ])
 
 
 def test_wide_wheel_loads_are_linear_in_width():
