@@ -127,10 +127,12 @@ def test_loads_are_linear_in_width_and_zeta():
     base = loads(g, **args, width=0.1)
     wide = loads(g, **args, width=0.3)
     strong = loads(g, **args, width=0.1, medium=GENERIC_SAND.with_zeta_hat(3 * GENERIC_SAND.zeta_hat))
+    mars = loads(g, **args, width=0.1, gravity=3.71)  # zeta = rho g zeta_hat (eq. 2.9): the loads carry g
     for key in ("fx", "fz", "torque"):
         assert wide[key] == pytest.approx(3 * base[key], rel=1e-13)
         assert strong[key] == pytest.approx(3 * base[key], rel=1e-13)
-    assert wide["n_contact"] == base["n_contact"] == strong["n_contact"]
+        assert mars[key] == pytest.approx(3.71 / 9.81 * base[key], rel=1e-13)
+    assert wide["n_contact"] == base["n_contact"] == strong["n_contact"] == mars["n_contact"]
 
 
 def test_vertical_intrusion_of_a_cylinder_has_no_thrust_and_no_torque():
@@ -147,6 +149,10 @@ def test_sinkage_equilibrium_carries_the_load_or_says_it_sank():
     assert np.all(eq["status"] == EquilibriumStatus.OK)
     np.testing.assert_allclose(eq["fz"], 130.0, rtol=1e-9)
     assert np.all((eq["sinkage"] > 0) & (eq["sinkage"] < R))
+    # a spring carrying part of the weight (the rig of A.2): the sand carries (m - m_spring) g, on Mars too
+    sprung = sinkage_equilibrium(g, mass, slip=0.3, omega=1.0, width=W, spring_mass=0.25 * mass, gravity=3.71)
+    assert sprung["status"] == EquilibriumStatus.OK
+    np.testing.assert_allclose(sprung["fz"], 0.75 * mass * 3.71, rtol=1e-9)
     sank = sinkage_equilibrium(g, 1e5, slip=0.3, omega=1.0, width=W)
     assert sank["status"] == EquilibriumStatus.SANK and np.isnan(sank["sinkage"]) and np.isnan(sank["fx"])
 
@@ -175,13 +181,20 @@ def test_quasi_static_and_dynamic_cylinder_slip_agree():
     g = cylinder(R, 200)
     mass = 130 / 9.81
     solver = SolverSettings(averaging="exact", contact_smoothing=0.01, rtol=1e-8, atol=1e-10)
-    dyn = dynamic_slip_curve(g, [-5.0, 0.0, 10.0, 15.0], mass, width=W, solver=solver, threads=2)
+    omega = 2.0  # not 1: torque = P / omega
+    dyn = dynamic_slip_curve(g, [-5.0, 0.0, 10.0, 15.0], mass, omega=omega, width=W, solver=solver, threads=2)
     assert np.all(dyn["status"] == 0)
-    qs = slip_curve(g, dyn["slip"], mass, width=W, contact_smoothing=0.01, phase_average=8)
+    qs = slip_curve(g, dyn["slip"], mass, omega=omega, width=W, contact_smoothing=0.01, phase_average=8)
     assert np.all(qs["status"] == 0)
-    np.testing.assert_allclose(qs["drawbar_pull"], dyn["drawbar_pull"], atol=5e-3)  # 4e-5 of the 130 N load
+    np.testing.assert_allclose(qs["drawbar_pull"], dyn["drawbar_pull"], atol=1e-2)  # 8e-5 of the 130 N load
     np.testing.assert_allclose(qs["sinkage"], dyn["sinkage"], atol=2e-6)  # 1.5e-5 R
-    np.testing.assert_allclose(qs["torque"], dyn["torque"], rtol=3e-4)
+    for key in ("torque", "power", "vx"):
+        np.testing.assert_allclose(qs[key], dyn[key], rtol=3e-4, err_msg=key)
+    # efficiency DP v / P where the wheel delivers drawbar power (DP > 0 here at the two pulling points)
+    useful = dyn["drawbar_pull"] > 0
+    assert useful.sum() == 2 and np.isnan(dyn["efficiency"][~useful]).all()
+    np.testing.assert_allclose(dyn["efficiency"][useful], qs["efficiency"][useful], rtol=1e-3)
+    assert np.all((dyn["efficiency"][useful] > 0) & (dyn["efficiency"][useful] < 1))
 
 
 @pytest.mark.parametrize(
