@@ -157,6 +157,37 @@ def test_sinkage_equilibrium_carries_the_load_or_says_it_sank():
     assert sank["status"] == EquilibriumStatus.SANK and np.isnan(sank["sinkage"]) and np.isnan(sank["fx"])
 
 
+def test_sinkage_equilibrium_inverts_the_loads_down_to_the_axle():
+    g = cylinder(R, 400)
+    for fraction in (0.1, 0.5, 0.98, 1.0):  # the deepest: roots in the scan's last cell and at max_sinkage itself
+        h = fraction * R
+        fz = float(loads(g, h, 0.0, vz=-0.01, width=W)["fz"])
+        eq = sinkage_equilibrium(g, fz / 9.81, vx=0.0, vz=-0.01, width=W)
+        assert eq["status"] == EquilibriumStatus.OK
+        assert float(eq["sinkage"]) == pytest.approx(h, rel=1e-9)
+
+
+def test_the_equilibrium_sinkage_of_a_mass_does_not_depend_on_gravity():
+    # zeta carries g (eq. 2.9) as the weight does, so g cancels (eqs. 2.10-2.11): Mars and Earth sink alike
+    g = four_spoke(160 * DEG, 0.1)
+    args = dict(slip=[0.1, 0.4], omega=1.0, phase=0.3, width=W)
+    earth = sinkage_equilibrium(g, 5.0, **args)
+    mars = sinkage_equilibrium(g, 5.0, **args, gravity=3.71)
+    assert np.all(earth["status"] == EquilibriumStatus.OK) and np.all(mars["status"] == EquilibriumStatus.OK)
+    np.testing.assert_allclose(mars["sinkage"], earth["sinkage"], rtol=1e-9)
+    np.testing.assert_allclose(mars["fx"], 3.71 / 9.81 * earth["fx"], rtol=1e-8)
+
+
+def test_a_three_tread_wheel_looks_the_same_after_a_third_of_a_turn():
+    g = four_spoke(150 * DEG, 0.1, n_treads=3)
+    phase = np.linspace(0.0, 2 * math.pi / 3, 12, endpoint=False)  # over one tread period, every tread in the sand
+    a = loads(g, 0.12, 0.05, vz=-0.02, omega=1.0, phase=phase, width=W)
+    b = loads(g, 0.12, 0.05, vz=-0.02, omega=1.0, phase=phase + 2 * math.pi / 3, width=W)
+    assert np.all(a["n_contact"] > 0)
+    for key in ("fx", "fz", "torque"):
+        np.testing.assert_allclose(b[key], a[key], rtol=1e-9, atol=1e-9 * np.abs(a["fz"]).max())
+
+
 def test_slip_curve_fields():
     g = cylinder(R, 400)
     slips = np.append(np.linspace(-0.5, 0.9, 8), 0.0)  # s = 0: driven (P > 0) yet pulled back (DP < 0)

@@ -51,6 +51,20 @@ def test_all_nan_column_gives_nan():
     assert np.isnan(best.values[0, 1]) and np.isfinite(best.values[1, 1])
 
 
+def test_a_failed_cell_never_wins_and_the_validity_range_is_closed():
+    cube = synthetic_cube([[160] * 3, [160] * 3], [[230] * 3, [230] * 3])
+    v = cube["v_avg"].copy()
+    v[0, 10, 1] = np.nan  # one failed point (NaN) in a column: the optimum is that of the finite cells
+    for kind, pick in (("max", np.nanargmax), ("min", np.nanargmin)):
+        best = extremum_coordinate(v, "bend_angle", kind)
+        np.testing.assert_array_equal(best.values[0, 1], v["bend_angle"].values[pick(v.values[0, :, 1])])
+    # peaks exactly on either end of the range (the default grid holds 90 and 270 deg) are found there
+    for edge in (90.0, 270.0):
+        peaked = synthetic_cube([[edge] * 3, [edge] * 3], [[230] * 3, [230] * 3])["v_avg"]
+        best = extremum_coordinate(peaked, "bend_angle", "max", within=(90 * DEG, 270 * DEG))
+        np.testing.assert_allclose(best.values, edge * DEG, rtol=1e-15)
+
+
 def test_table_rows_are_means_over_omega_and_overall_is_the_mean_of_rows():
     peaks_v = [[160, 165, 170], [150, 155, 150]]
     peaks_p = [[230, 235, 240], [220, 225, 220]]

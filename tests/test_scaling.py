@@ -67,3 +67,17 @@ def test_superball_collapse_at_tight_tolerances(k):
 def test_scale_factor_validation():
     with pytest.raises(ValueError, match="mass"):
         ScaleFactors(1.0, 1.0, 0.0)
+
+
+def test_a_pair_with_a_failed_run_is_not_comparable():
+    from dataclasses import replace
+
+    from rftcore.api.similarity import SimilarPair
+    from rftcore.model.status import Status
+
+    c = Conditions(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)
+    p = similar_pair(four_spoke(150 * DEG, 0.1), c, ScaleFactors(2.0, 1.5, 0.8), SolverSettings())
+    assert p.ok
+    for status in (Status.SANK, Status.NO_STEADY_STATE):  # either run failed: nothing to compare
+        assert not SimilarPair(p.factors, replace(p.base, status=status), p.twin).ok
+        assert not SimilarPair(p.factors, p.base, replace(p.twin, status=status)).ok

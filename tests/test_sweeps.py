@@ -257,3 +257,11 @@ def test_whole_periods_leave_a_wheel_whose_lobes_are_copies_alone():
     assert whole_period_crossings(four, 1.0, solver, round(3.5 * 4 * 10), 10 * turn) is None  # not locked
     small = SolverSettings(averaging="exact", marker_capacity=11)
     assert whole_period_crossings(four, 1.0, small, 3 * 4 * 10, 10 * turn) is None  # 2 x 6 + 1 > 11 markers
+
+
+def test_cost_of_transport_is_power_over_the_weight_the_sand_carries():
+    # P / ((m - m_spring) g v): a spring (the rig of A.2) takes part of the weight off the sand
+    c = Conditions(omega=5.2, mass=68.0, width=0.01, spring_mass=20.0, gravity=3.71)
+    r = simulate(four_spoke(160 * math.pi / 180, 0.25), c, SolverSettings(averaging="exact"))
+    assert r.status == Status.OK
+    assert r.cost_of_transport == pytest.approx(r.power_avg / ((68.0 - 20.0) * 3.71 * r.v_avg), rel=1e-12)
