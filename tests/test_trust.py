@@ -211,6 +211,18 @@ def battery(seed=15, n=24):
     return wheels
 
 
+def test_whole_period_windows_that_disagree_are_never_rescued_by_the_quarters():
+    """Exact mode averages whole periods; the last-quarter average is the fallback only where a run has too few
+    period markers.  This four-spoke has its markers, and its last two period windows disagree by more than
+    steady_rtol (v drift 2.6e-4 m/s, P drift -1.5 W; a design 1e-9 deg away too), while its last quarters agree:
+    taking the quarters on any failed window check (a mutation test tried it) reports it ok."""
+    c = Conditions(omega=3.0, mass=68.0, width=0.01)
+    r = simulate(four_spoke(132 * DEG, 0.5), c, SolverSettings(averaging="exact"))
+    assert r.status == Status.NO_STEADY_STATE and r.n_markers > 20
+    assert math.isnan(r.v_avg) and math.isnan(r.power_avg)
+    assert abs(r.v_drift) > 0 and math.isfinite(r.thesis_v_avg)  # the diagnostics and the thesis window are kept
+
+
 def test_battery_has_no_ok_answer_that_a_converged_run_contradicts():
     wheels = battery()
     geometries, conditions = [g for g, _ in wheels], [c for _, c in wheels]
