@@ -155,6 +155,28 @@ def settled_average_numpy(marks, steady_rtol, v_floor, p_floor):
     return status, v, p, dv, dp
 
 
+def exact_average_numpy(marks, periods, steady_rtol, v_floor, p_floor):
+    """Mean over the last ``periods`` intervals between period markers against the ``periods`` before (eqs.
+    1.17-1.20 over a whole-period window), from the markers' (t, x, E) rows in order, oldest first.
+
+    Returns (status name, v m/s, P W, v_drift m/s, P_drift W, v_spread m/s, P_spread W): ``too_few_crossings``
+    (NaN values) with fewer than 2 periods + 1 markers; ``ok`` when |v_drift| <= steady_rtol (|v| + v_floor) and
+    the same for P, else ``no_steady_state``; spreads are max - min of the single intervals' means in the window.
+    """
+    marks = np.asarray(marks, float)
+    if len(marks) < 2 * periods + 1:
+        return ("too_few_crossings",) + (np.nan,) * 6
+    t, x, e = marks[-2 * periods - 1 :, 0], marks[-2 * periods - 1 :, 1], marks[-2 * periods - 1 :, 2]
+    mean = lambda y, a, b: (y[b] - y[a]) / (t[b] - t[a])  # noqa: E731
+    v, p = mean(x, periods, 2 * periods), mean(e, periods, 2 * periods)
+    dv, dp = v - mean(x, 0, periods), p - mean(e, 0, periods)
+    single_v = [mean(x, i, i + 1) for i in range(periods, 2 * periods)]
+    single_p = [mean(e, i, i + 1) for i in range(periods, 2 * periods)]
+    ok = abs(dv) <= steady_rtol * (abs(v) + v_floor) and abs(dp) <= steady_rtol * (abs(p) + p_floor)
+    spread_v, spread_p = max(single_v) - min(single_v), max(single_p) - min(single_p)
+    return ("ok" if ok else "no_steady_state"), v, p, dv, dp, spread_v, spread_p
+
+
 def thesis_check_numpy(v_thesis, p_thesis, settled_status, v_settled, p_settled, transient_rtol, v_floor, p_floor):
     """Status name of a thesis window against the settled average: the settled status unless ``ok``, then
     ``transient`` where v or P differs by more than transient_rtol (|settled| + floor), else ``ok``."""

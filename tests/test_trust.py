@@ -16,13 +16,13 @@ import math
 import numpy as np
 import pytest
 from conftest import DEG
-from reference import accepted_crossings_numpy, settled_average_numpy, thesis_check_numpy
+from reference import accepted_crossings_numpy, exact_average_numpy, settled_average_numpy, thesis_check_numpy
 
 from rftcore import Conditions, SolverSettings, Status, cylinder, four_spoke, simulate, superball, sweep, triangle_wheel
 from rftcore.api.packing import min_period, pack
 from rftcore.kernels.batch import run_trajectory
 from rftcore.kernels.layout import N_MARKER, N_TIME_MARKS, S_MIN_PERIOD
-from rftcore.kernels.steady import settled_average, thesis_check
+from rftcore.kernels.steady import exact_average, settled_average, thesis_check
 
 # The converged reference: exact mode, the contact rule regularised, a tolerance 1000x tighter than A.1's.
 REFERENCE = dict(averaging="exact", contact_smoothing=1e-4, rtol=1e-7)
@@ -56,7 +56,7 @@ def test_settled_average_and_thesis_check_match_their_twins():
     for _ in range(300):
         t = np.sort(rng.uniform(1.0, 10.0, 3))
         v = rng.normal(0.0, 0.2, 2) * rng.choice([1.0, 1e-3])
-        p = rng.uniform(0.1, 10.0, 2)
+        p = rng.uniform(0.1, 10.0, 2) * rng.choice([1.0, 1e-4])  # near-zero power too, where p_floor decides
         x = np.array([0.0, v[0] * (t[1] - t[0]), v[0] * (t[1] - t[0]) + v[1] * (t[2] - t[1])])
         e = np.array([0.0, p[0] * (t[1] - t[0]), p[0] * (t[1] - t[0]) + p[1] * (t[2] - t[1])])
         tm = np.zeros((N_TIME_MARKS, N_MARKER))
@@ -72,6 +72,33 @@ def test_settled_average_and_thesis_check_match_their_twins():
             assert _NAMES[Status(got)] == thesis_check_numpy(vt, pt, _NAMES[settled], k[1], k[2], 0.01, vf, pf)
     tm[1, 0] = math.nan  # a missing time marker (the run stopped first)
     assert settled_average(tm, 1e-3, 1e-4, 1e-3)[0] == Status.TOO_FEW_CROSSINGS
+
+
+def test_exact_average_matches_its_twin_in_a_wrapped_ring_buffer():
+    """The settled (exact-mode) average over whole periods, against the twin: near-zero speeds (where the floors
+    decide), windows that agree and ones that do not, and a ring buffer that has wrapped."""
+    rng = np.random.default_rng(11)
+    for _ in range(300):
+        periods = int(rng.integers(1, 6))
+        n = int(rng.integers(2 * periods - 1, 4 * periods + 8))
+        dt = rng.uniform(0.1, 1.0, n)
+        t = np.cumsum(dt)
+        v = rng.choice([0.2, 1e-5]) * (1.0 + rng.choice([1e-5, 1e-2]) * rng.normal(0, 1, n))
+        p = rng.uniform(1.0, 10.0) * (1.0 + rng.choice([1e-5, 1e-2]) * rng.normal(0, 1, n))
+        x, e = np.cumsum(v * dt), np.cumsum(p * dt)
+        cap = int(rng.choice([n + 3, 2 * periods + 1]))  # the buffer holds all, or only the last 2 periods + 1
+        ring = np.full((cap, N_MARKER), np.nan)
+        for i in range(n):
+            ring[i % cap, :3] = t[i], x[i], e[i]
+            ring[i % cap, 3:5] = 0.1 * t[i], 0.01 * t[i]
+        rtol, vf, pf = rng.choice([1e-3, 1e-1]), 1e-4, 1e-3
+        k = exact_average(ring, n, periods, rtol, vf, pf)
+        twin = exact_average_numpy(np.column_stack([t, x, e]), periods, rtol, vf, pf)
+        assert _NAMES[Status(k[0])] == twin[0]
+        if twin[0] != "too_few_crossings":
+            got = [k[1], k[2], k[9], k[10], k[7], k[8]]
+            np.testing.assert_allclose(got, twin[1:], rtol=1e-9, atol=1e-12)
+            np.testing.assert_allclose(k[3:5], [0.1, 0.01], rtol=1e-9)  # mean axle height and depth of the window
 
 
 def test_settled_average_calls_a_backwards_acceleration_runaway():
