@@ -459,6 +459,12 @@ class Evaluator:
         name, sign, _, _ = OBJECTIVES[objective]
         return np.array([-sign * r[name] if r["feasible"] else INFEASIBLE_SCORE for r in rows])
 
+    def score_matrix(self, rows) -> np.ndarray:
+        """(len(rows), len(objectives)): each row's :meth:`scores` for each of the evaluator's objectives."""
+        if not rows:
+            return np.zeros((0, len(self.objectives)))
+        return np.column_stack([self.scores(rows, o) for o in self.objectives])
+
     def history_dataset(self) -> xr.Dataset:
         """Every evaluation as a Dataset over ``evaluation``, variables with units and long names."""
         rows = self.history
@@ -670,7 +676,7 @@ def _optimum(evaluator: Evaluator, objective: str) -> Optimum:
     )
 
 
-def _polish(evaluator: Evaluator, front: list, objectives, step: np.ndarray) -> bool:
+def _polish(evaluator: Evaluator, front: list, step: np.ndarray) -> bool:
     """Replace each front point by a neighbour ``step`` away (per variable, both ways) that dominates it; True if
     any moved."""
     problem = evaluator.problem
@@ -679,19 +685,19 @@ def _polish(evaluator: Evaluator, front: list, objectives, step: np.ndarray) -> 
         x = np.array([r[n] for n in problem.names])
         shifts = [sign * step[j] * np.eye(len(x))[j] for j in range(len(x)) for sign in (-1.0, 1.0)]
         near = evaluator(np.clip(x + np.array(shifts), problem.low, problem.high))
-        f = np.array([evaluator.scores([r], o)[0] for o in objectives])
+        f = evaluator.score_matrix([r])[0]
         for q in near:
-            g = np.array([evaluator.scores([q], o)[0] for o in objectives])
+            g = evaluator.score_matrix([q])[0]
             if q["feasible"] and np.all(g <= f) and np.any(g < f):
                 front[i], f, moved = q, g, True
     return moved
 
 
-def _archive_front(evaluator: Evaluator, objectives) -> list[dict]:
-    """The feasible evaluated designs that no other feasible evaluated design dominates."""
+def _archive_front(evaluator: Evaluator) -> list[dict]:
+    """The feasible evaluated designs that no other feasible evaluated design dominates (in the evaluator's
+    objectives)."""
     rows = [r for r in evaluator.history if r["feasible"]]
-    F = np.column_stack([evaluator.scores(rows, o) for o in objectives]) if rows else np.zeros((0, 2))
-    return [r for r, keep in zip(rows, non_dominated(F)) if keep]
+    return [r for r, keep in zip(rows, non_dominated(evaluator.score_matrix(rows))) if keep]
 
 
 def dominance(F: np.ndarray, G: np.ndarray, rtol: float = 0.0) -> np.ndarray:
@@ -700,7 +706,7 @@ def dominance(F: np.ndarray, G: np.ndarray, rtol: float = 0.0) -> np.ndarray:
     F, G = np.atleast_2d(F), np.atleast_2d(G)
     out = np.zeros((len(F), len(G)), dtype=bool)
     for i, f in enumerate(F):
-        g = G + rtol * np.abs(f)
+        g = G + rtol * np.abs(f) if rtol else G
         out[i] = np.all(g <= f, axis=1) & np.any(g < f, axis=1)
     return out
 
@@ -711,13 +717,10 @@ def dominated_by(F: np.ndarray, G: np.ndarray, rtol: float = 0.0) -> np.ndarray:
 
 
 def non_dominated(F: np.ndarray) -> np.ndarray:
-    """Mask of the rows of F (n, m; every column minimised) that no other row dominates."""
+    """Mask of the rows of F (n, m; every column minimised) that no other row dominates (a row never dominates
+    itself: :func:`dominance` needs one value strictly better)."""
     F = np.asarray(F, dtype=np.float64)
-    keep = np.ones(len(F), dtype=bool)
-    for i, f in enumerate(F):
-        dominated = np.all(F <= f, axis=1) & np.any(F < f, axis=1)
-        keep[i] = not dominated.any()
-    return keep
+    return ~dominated_by(F, F) if len(F) else np.ones(0, dtype=bool)
 
 
 def first_population(low, high, population: int, seed: int) -> np.ndarray:
@@ -786,7 +789,7 @@ def pareto_front(
 
         def _evaluate(self, X, out, *args, **kwargs):
             rows = evaluator(X)
-            out["F"] = np.column_stack([evaluator.scores(rows, o) for o in objectives])
+            out["F"] = evaluator.score_matrix(rows)
             out["G"] = np.array([[-1.0] if r["feasible"] else [1.0] for r in rows])
 
     evaluator.stage = "nsga2"
@@ -796,24 +799,24 @@ def pareto_front(
     if anchor_budget:
         for o in objectives:
             _search(evaluator, o, anchor_budget)
-    front = _archive_front(evaluator, objectives)
+    front = _archive_front(evaluator)
     # Polish: a front point that a design a small step away dominates is off the Pareto set (typically just past
     # an end of one of its pieces, where an objective has a local extremum): it moves there, for at most
     # ``polish_rounds`` rounds; the front keeps its size.
     evaluator.stage = "polish"
     for size in polish_steps:
         for _ in range(polish_rounds):
-            if not _polish(evaluator, front, objectives, size * (high - low)):
+            if not _polish(evaluator, front, size * (high - low)):
                 break
     evaluator.done()
     # A front point that a feasible design evaluated anywhere (the polish's neighbours too) dominates gives way to
     # the evaluated non-dominated designs that dominate it, so that nothing evaluated dominates the front.
-    scores = lambda rows: np.column_stack([evaluator.scores(rows, o) for o in objectives])  # noqa: E731
     if front:
-        archive = _archive_front(evaluator, objectives)
-        beats = dominance(scores(front), scores(archive)).any(axis=0)  # archive points dominating a front point
+        archive = _archive_front(evaluator)
+        # archive points dominating a front point
+        beats = dominance(evaluator.score_matrix(front), evaluator.score_matrix(archive)).any(axis=0)
         front = front + [a for a, keep in zip(archive, beats) if keep]
-    F = scores(front) if front else np.zeros((0, 2))
+    F = evaluator.score_matrix(front)
     front = list({r["evaluation"]: r for r, keep in zip(front, non_dominated(F)) if keep}.values())
     first = OBJECTIVES[objectives[0]][0]
     front.sort(key=lambda r: r[first])

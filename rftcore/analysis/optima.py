@@ -18,6 +18,11 @@ from rftcore.model.units import DEG
 MODE_VARIABLES = {"thesis": ("thesis_v_avg", "thesis_power_avg"), "exact": ("v_avg", "power_avg")}
 
 
+def in_range(coord: xr.DataArray, within) -> xr.DataArray:
+    """Where ``coord`` lies in the closed range ``within`` = (low, high), to 1e-12 (grid values built in degrees)."""
+    return (coord >= within[0] - 1e-12) & (coord <= within[1] + 1e-12)
+
+
 def extremum_coordinate(da: xr.DataArray, along: str, kind: str = "max", within=None) -> xr.DataArray:
     """The ``along`` coordinate of the max (or min) of ``da``, for every other index; NaN where all are NaN.
 
@@ -26,8 +31,7 @@ def extremum_coordinate(da: xr.DataArray, along: str, kind: str = "max", within=
     if kind not in ("max", "min"):
         raise ValueError(f"kind = {kind!r}: must be 'max' or 'min'")
     if within is not None:
-        coord = da[along]
-        da = da.where((coord >= within[0] - 1e-12) & (coord <= within[1] + 1e-12), drop=True)
+        da = da.where(in_range(da[along], within), drop=True)
     filled = da.fillna(-np.inf if kind == "max" else np.inf)
     index = filled.argmax(along) if kind == "max" else filled.argmin(along)
     best = da[along].isel({along: index})
@@ -163,9 +167,7 @@ def table_rows(cube: xr.Dataset, group: str, validity_deg, thesis_table: dict, t
         else:
             ref = next((t for k, t in thesis_table.items() if abs(k - float(value)) < 1e-9), (math.nan, math.nan))
             sub = cube.sel({group: value})
-        valid = (sub["bend_angle"] >= validity_deg[0] * DEG - 1e-12) & (
-            sub["bend_angle"] <= validity_deg[1] * DEG + 1e-12
-        )
+        valid = in_range(sub["bend_angle"], (validity_deg[0] * DEG, validity_deg[1] * DEG))
         biased = int(((sub["transient_bias"] == 1) & valid).sum())
         # the per-omega extrema skip cells without a value (failed, or not settled): say how many
         v_name, p_name = MODE_VARIABLES[row["averaging"]]
