@@ -6,6 +6,9 @@ VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
+# numpy off its AVX-512 code paths, whose float64 arctan2/exp/log/power round differently from other hosts' (as
+# rftcore sets for itself; here for every process, numpy imported first or not): docs/model.md
+export NPY_DISABLE_CPU_FEATURES ?= X86_V4 AVX512_ICL AVX512_SPR
 
 .PHONY: reproduce test lint venv benchmark clean
 

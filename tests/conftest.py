@@ -4,6 +4,8 @@ from pathlib import Path
 
 import pytest
 
+import rftcore  # noqa: F401  (first, before numpy: it keeps numpy off its AVX-512 code, docs/model.md)
+
 sys.path.insert(0, str(Path(__file__).parent))
 
 DEG = math.pi / 180.0
@@ -21,3 +23,34 @@ def mars_earth():
         Conditions(omega=math.sqrt(a / b) * 25 * DEG, mass=400.0, width=0.064, gravity=9.81, drawbar=c * a * 0.5),
     )
     return mars, earth
+
+
+def integrate_point(args, i, stop_early, capacity=4096):
+    """Run point i of ``rftcore.api.packing.pack``'s arrays through the integrator as ``batch.run_points`` sets it up
+    for exact mode, with marker buffers that do not wrap; return (code, n_lin, n_ev, ev[:n_ev], tm, t_reached)."""
+    import numpy as np
+
+    from rftcore.kernels import layout as lay
+    from rftcore.kernels.integrator import integrate
+
+    row = args["solver_rows"][i].copy()
+    row[lay.S_STOP_AFTER] = 0
+    row[lay.S_T_END] = max(row[lay.S_T_END], row[lay.S_RUN_T_END])
+    row[lay.S_STOP_PERIODS] = args["periods"][i] if stop_early else 0
+    row[lay.S_STOP_RTOL] = args["steady_rtol"][i]
+    row[lay.S_STOP_V_FLOOR], row[lay.S_STOP_P_FLOOR] = args["v_floor"][i], args["p_floor"][i]
+    row[lay.S_STOP_CROSSING] = args["last"][i]
+    row[lay.S_STOP_THESIS_FIRST] = 0
+    j = args["geometry_index"][i]
+    a, b = args["seg_offset"][j], args["seg_offset"][j + 1]
+    va, vb = args["body_offset"][j], args["body_offset"][j + 1]
+    lin, ev = np.empty((capacity, lay.N_MARKER)), np.empty((capacity, lay.N_MARKER))
+    tm = np.empty((lay.N_TIME_MARKS, lay.N_MARKER))
+    segs = [args[k][a:b] for k in ("seg_x", "seg_z", "seg_cos2b", "seg_sin2b", "seg_len", "seg_nx", "seg_nz")]
+    body = args["body_x"][va:vb], args["body_z"][va:vb]
+    code, n_lin, n_ev, _, _, _, t = integrate(
+        args["y0"][i], row, *body, *segs, args["solid"][j], args["params"][i], args["coeffs"][i], lin, ev, tm,
+        np.empty(0), np.empty((0, 5)),
+    )  # fmt: skip
+    assert n_ev < capacity and n_lin < capacity  # no ring-buffer wrap: ev[:n_ev] are all the markers
+    return code, n_lin, n_ev, ev[:n_ev].copy(), tm, t

@@ -1,8 +1,13 @@
-"""Results archives: deterministic packing, checksums that catch one flipped byte, missing and extra members."""
+"""Results archives: deterministic packing, checksums that catch one flipped byte, missing and extra members;
+the host record of provenance (numpy kept off its AVX-512 code)."""
 
 import hashlib
 import io
+import json
+import os
 import re
+import subprocess
+import sys
 import tarfile
 
 import numpy as np
@@ -14,7 +19,7 @@ from PIL import Image
 from rftcore import __version__
 from rftcore.cli import main
 from rftcore.output.archive import MANIFEST, archive_name, config_hash, open_archive, verify_archive, write_archive
-from rftcore.output.netcdf import write_netcdf
+from rftcore.output.netcdf import host_numerics, provenance, write_netcdf
 
 CONFIG = {
     "medium": "generic",
@@ -98,7 +103,10 @@ def test_round_trip(results, tmp_path):
     assert all(m.name.startswith("results/") for m, _ in members(path))  # one top folder, named like the archive
     content = {m.name.split("/", 1)[1]: d for m, d in members(path)}
     assert yaml.safe_load(content["config.yaml"]) == CONFIG
-    assert f"numpy=={np.__version__}" in content["versions.txt"].decode().splitlines()
+    versions = content["versions.txt"].decode().splitlines()
+    assert f"numpy=={np.__version__}" in versions
+    (host,) = [line for line in versions if line.startswith("# host numerics ")]  # what decides the last bits
+    assert json.loads(host.removeprefix("# host numerics ")) == host_numerics()
     manifest = content[MANIFEST].decode().splitlines()
     assert len(manifest) == len(names) - 1
     for line in manifest:  # sha256sum format
@@ -207,3 +215,27 @@ def test_cli(results, tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["verify-archive"])
     assert exc.value.code == 2
+
+
+_PROBE = (
+    "import os, rftcore, numpy; from numpy._core._multiarray_umath import __cpu_features__ as f; "
+    "print(os.environ['NPY_DISABLE_CPU_FEATURES'], f['X86_V4'], f['AVX512_ICL'])"
+)
+
+
+def test_rftcore_keeps_numpy_off_avx512_unless_told_otherwise():
+    # numpy's AVX-512 float64 arctan2/exp/log/power round differently from other hosts' code: imported first,
+    # rftcore switches them off (a no-op on hosts without AVX-512) and leaves a user's own choice alone
+    env = {k: v for k, v in os.environ.items() if k != "NPY_DISABLE_CPU_FEATURES"}
+    out = subprocess.run([sys.executable, "-c", _PROBE], env=env, capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["X86_V4", "AVX512_ICL", "AVX512_SPR", "False", "False"]
+    env["NPY_DISABLE_CPU_FEATURES"] = "AVX512_SPR"
+    out = subprocess.run([sys.executable, "-c", _PROBE], env=env, capture_output=True, text=True, check=True).stdout
+    assert out.split()[0] == "AVX512_SPR"
+
+
+def test_provenance_records_the_host_numerics():
+    host = json.loads(provenance()["host_numerics"])
+    assert host["machine"] and host["numba_target_cpu"]
+    assert "X86_V4" not in host["numpy_simd_dispatch"]  # under make and rftcore's default: the common code
+    assert host["NPY_DISABLE_CPU_FEATURES"] == os.environ["NPY_DISABLE_CPU_FEATURES"]

@@ -16,13 +16,13 @@ import threading
 
 import numpy as np
 import pytest
-from conftest import DEG
+from conftest import DEG, integrate_point
 from reference import periodic_settled_numpy, thesis_decided_numpy
 
 from rftcore import Conditions, SolverSettings, Status, four_spoke, superball, sweep
 from rftcore.api.packing import pack
 from rftcore.api.simulation import parallel_map, run_blocks
-from rftcore.kernels.layout import M_E, M_T, M_X, N_MARKER
+from rftcore.kernels.layout import M_E, M_T, M_X, N_MARKER, S_RUN_T_END, S_T_END
 from rftcore.kernels.steady import periodic_settled, thesis_decided
 
 MARS = dict(omega=25 * DEG, mass=50.0, width=0.2, gravity=3.71, drawbar=0.5)  # Table 2.3
@@ -186,3 +186,41 @@ def test_a_wheel_without_periods_stops_at_a_settled_checkpoint():
     assert stop["n_rhs"][0] < 0.6 * full["n_rhs"][0]
     for key in ("v_avg", "power_avg"):
         assert abs(stop[key][0] / full[key][0] - 1) <= 1e-3
+
+
+def test_the_exact_stop_needs_k_consecutive_passes_replayed_against_its_twin():
+    # The full run's ev markers, replayed: after each new marker the twin's periodicity test passes or not; the run
+    # must stop at the first marker that completes K passes in a row (a failure resets the count), no sooner.
+    # A long-spoked wheel at 0.6 and 1 rad/s, whose windows pass, fail and pass again as it settles (one at 1 rad/s,
+    # 20 kg, never passes K times in a row and runs to its cap).
+    g = four_spoke(100 * DEG, 0.5, segments_per_bar=12)
+    conds = [Conditions(**{**MARS, "omega": w, "mass": m}) for w in (0.6, 1.0) for m in (20.0, 50.0, 90.0)]
+    args = pack([g] * len(conds), conds, SolverSettings(averaging="exact"))
+    interrupted = capped = 0
+    for i in range(len(conds)):
+        code, n_lin, n_ev, ev = integrate_point(args, i, stop_early=False)[:4]
+        assert code == 0 and n_lin == n_ev
+        k, last = int(args["periods"][i]), int(args["last"][i])
+        t_cap = max(args["solver_rows"][i, S_T_END], args["solver_rows"][i, S_RUN_T_END])
+        twin = dict(periods=k, steady_rtol=args["steady_rtol"][i], v_floor=args["v_floor"][i])
+        twin.update(p_floor=args["p_floor"][i], t_cap=t_cap)
+        expected, passes, verdicts = None, 0, []
+        for n in range(last, n_ev + 1):  # the check runs once the thesis window's crossing V is found
+            ok = periodic_settled_numpy(ev[:n, M_T], ev[:n, M_X], ev[:n, M_E], **twin)
+            verdicts.append(ok)
+            passes = passes + 1 if ok else 0
+            if passes >= k:
+                expected = n
+                break
+        seen = "".join("P" if v else "." for v in verdicts)
+        interrupted += "P." in seen  # a pass that a failure reset before the stop
+        code_s, _, n_ev_s, ev_s, _, t_s = integrate_point(args, i, stop_early=True)
+        assert code_s == 0
+        if expected is None:
+            assert n_ev_s == n_ev, seen  # never K in a row: the run goes to its cap
+            capped += 1
+        else:
+            assert n_ev_s == expected, seen
+            np.testing.assert_array_equal(ev_s, ev[:expected])  # the same steps up to the stop
+            assert ev[expected - 1, M_T] <= t_s and (expected == n_ev or t_s < ev[expected, M_T])
+    assert interrupted >= 4 and capped == 1  # passes reset before the stop: the rule's "in a row" is what is tested

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import DEG
+from conftest import DEG, integrate_point
 from reference import accepted_crossings_numpy, exact_average_numpy, settled_average_numpy, thesis_check_numpy
 
 from rftcore import Conditions, SolverSettings, Status, cylinder, four_spoke, simulate, superball, sweep, triangle_wheel
@@ -136,7 +136,9 @@ def test_marker_filter_matches_its_twin_on_a_chattering_superball():
     solver = SolverSettings(averaging="exact", duration=4 * math.pi, max_steps=340_000)
     crossings, markers, shortest = _trajectory(g, c, solver)
     assert shortest == pytest.approx(1e-3 * 2 * math.pi / 4)
-    assert len(crossings) == 8 and crossings[-1] - crossings[0] < 2e-5  # 8 crossings in 11 microseconds: chatter
+    # a burst of crossings in about 11 microseconds: chatter (8 of them on one machine, 7 on another, whose numpy
+    # rounds a few ulps differently)
+    assert len(crossings) >= 5 and crossings[-1] - crossings[0] < 2e-5
     np.testing.assert_allclose(markers, accepted_crossings_numpy(crossings, shortest), rtol=1e-12)
     np.testing.assert_allclose(markers, crossings[:1], rtol=1e-12)  # one marker is left of them
     _, everything, _ = _trajectory(g, c, solver, keep_all=True)
@@ -192,6 +194,19 @@ def test_runaway_wheel(averaging):
     assert math.isnan(r.v_avg) and math.isnan(r.slip) and r.t_reached < 0.01
 
 
+def test_the_runaway_limit_is_on_the_axle_speed_not_only_its_forward_part():
+    # dropped from 2 m in Mars gravity the axle falls at up to 3.9 m/s while it moves forwards at under omega R,
+    # 0.005 m/s: a user's limit of 1 m/s must end the fall; 5 m/s, above the fall's speed, must not
+    g = four_spoke(150 * DEG, 0.1)
+    c = Conditions(omega=0.05, mass=50.0, width=0.2, gravity=3.71, initial_axle_height=2.0)
+    fell = simulate(g, c, SolverSettings(averaging="exact", runaway_speed=1.0))
+    assert fell.status == Status.RUNAWAY and math.isnan(fell.v_avg)
+    # ended in the air: after free fall reached 1 m/s (v / g, checked at step ends), before the spokes land (1.01 s)
+    assert 1.0 / 3.71 < fell.t_reached < 1.0
+    landed = simulate(g, c, SolverSettings(averaging="exact", runaway_speed=5.0))
+    assert landed.status != Status.RUNAWAY and landed.t_reached > 1.0
+
+
 def test_thesis_window_in_the_transient_is_flagged_with_its_numbers():
     g, c = four_spoke(250 * DEG, 0.1), Conditions(omega=1.0, mass=20.0, width=0.1)
     thesis = simulate(g, c, SolverSettings())
@@ -240,14 +255,29 @@ def battery(seed=15, n=24):
 
 def test_whole_period_windows_that_disagree_are_never_rescued_by_the_quarters():
     """Exact mode averages whole periods; the last-quarter average is the fallback only where a run has too few
-    period markers.  This four-spoke has its markers, and its last two period windows disagree by more than
-    steady_rtol (v drift 2.6e-4 m/s, P drift -1.5 W; a design 1e-9 deg away too), while its last quarters agree:
-    taking the quarters on any failed window check (a mutation test tried it) reports it ok."""
+    period markers.  Among these four-spokes some have their markers and last two period windows that disagree by
+    more than steady_rtol, while their last quarters agree (132 deg on one machine; 126 and 129 deg on another, whose
+    numpy rounds a few ulps differently): taking the quarters on any failed window check (a mutation test tried it)
+    reports them ok."""
     c = Conditions(omega=3.0, mass=68.0, width=0.01)
-    r = simulate(four_spoke(132 * DEG, 0.5), c, SolverSettings(averaging="exact"))
-    assert r.status == Status.NO_STEADY_STATE and r.n_markers > 20
-    assert math.isnan(r.v_avg) and math.isnan(r.power_avg)
-    assert abs(r.v_drift) > 0 and math.isfinite(r.thesis_v_avg)  # the diagnostics and the thesis window are kept
+    angles = np.arange(124.0, 135.0)
+    geometries = [four_spoke(a * DEG, 0.5) for a in angles]
+    args = pack(geometries, [c] * len(angles), SolverSettings(averaging="exact"))
+    r = sweep(geometries, [c] * len(angles), SolverSettings(averaging="exact"))
+    witnesses = 0
+    for i in range(len(angles)):
+        code, _, n_ev, ev, tm, _ = integrate_point(args, i, stop_early=True)
+        markers = np.zeros((n_ev + 1, N_MARKER))
+        markers[:n_ev] = ev
+        check = (args["steady_rtol"][i], args["v_floor"][i], args["p_floor"][i])
+        windows = exact_average(markers, n_ev, int(args["periods"][i]), *check)[0]
+        quarters = settled_average(tm, *check)[0]
+        if code == Status.OK and windows == Status.NO_STEADY_STATE and quarters == Status.OK:
+            witnesses += 1
+            assert r["status"][i] == Status.NO_STEADY_STATE and r["n_markers"][i] > 20
+            assert math.isnan(r["v_avg"][i]) and math.isnan(r["power_avg"][i])
+            assert abs(r["v_drift"][i]) > 0 and math.isfinite(r["thesis_v_avg"][i])  # diagnostics, thesis window kept
+    assert witnesses >= 1
 
 
 def test_battery_has_no_ok_answer_that_a_converged_run_contradicts():

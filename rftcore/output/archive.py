@@ -38,6 +38,7 @@ from pathlib import Path, PurePosixPath
 from rftcore import __version__
 from rftcore.model.media import medium
 from rftcore.output.files import atomic_path, write_log
+from rftcore.output.netcdf import host_numerics
 
 MANIFEST = "MANIFEST.sha256"
 CONFIG = "config.yaml"
@@ -91,6 +92,7 @@ def versions_text() -> str:
     lines = [
         f"# python {platform.python_version()} ({platform.python_implementation()}) "
         f"on {sys.platform}-{platform.machine()}",
+        f"# host numerics {json.dumps(host_numerics(), sort_keys=True)}",
         *(seen[k] for k in sorted(seen)),
     ]
     return "\n".join(lines) + "\n"

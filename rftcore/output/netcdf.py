@@ -51,6 +51,26 @@ def git_revision(root=None) -> str:
         return "unknown"
 
 
+def host_numerics() -> dict:
+    """What decides the last bits on this host: the machine, Numba's target CPU and numpy's active SIMD dispatch.
+
+    Results are bit-identical between runs on one host; between hosts they are where these agree (docs/model.md,
+    "The same numbers on another machine").
+    """
+    import os
+    import platform
+
+    import llvmlite.binding as llvm
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    return {
+        "machine": platform.machine(),
+        "numba_target_cpu": llvm.get_host_cpu_name(),
+        "numpy_simd_dispatch": [name for name in __cpu_dispatch__ if __cpu_features__.get(name)],
+        "NPY_DISABLE_CPU_FEATURES": os.environ.get("NPY_DISABLE_CPU_FEATURES", ""),
+    }
+
+
 def provenance(config: dict | None = None, git_rev: str | None = None) -> dict:
     """CF-1.10 global attributes and the provenance record (config as JSON, versions, revision, time)."""
     import netCDF4
@@ -76,6 +96,7 @@ def provenance(config: dict | None = None, git_rev: str | None = None) -> dict:
             },
             sort_keys=True,
         ),
+        "host_numerics": json.dumps(host_numerics(), sort_keys=True),
         "date_created": now,
     }
     if config is not None:
