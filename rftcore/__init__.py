@@ -11,8 +11,8 @@ the public API.
 __version__ = "0.1.0"
 
 # numpy's AVX-512 code paths (SVML) for float64 arctan2, power, exp, log and others round a few ulps differently
-# from the libm code every other x86-64 host runs; a geometry's attack angles, and through them every result, would
-# then depend on the machine.  Unless the user chose otherwise, keep numpy, and every process this one starts
+# from the libm code that hosts without AVX-512 run; a geometry's attack angles, and through them every result,
+# would then depend on the machine.  Unless the user chose otherwise, keep numpy, and every process this one starts
 # (Snakemake's jobs), on the common code.  It takes effect where numpy is imported after this (docs/model.md,
 # "The same numbers on another machine"); provenance records what was active.
 NUMPY_CPU_FEATURES_OFF = "X86_V4 AVX512_ICL AVX512_SPR"  # numpy 2.4's names for the AVX-512 dispatch targets
