@@ -471,3 +471,46 @@ def test_faces_of_one_plate_inside_another_carry_no_load():
     assert len(mesh.kernel_arrays()[6]) == mesh.n_facets - 16  # the loads' arrays leave them out
     assert extruded(superball(2.0, 0.1, 80), 0.3).covered is None  # a solid prism: every face on the surface
     assert np.array_equal(mesh.scaled(2.0).covered, mesh.covered)
+
+
+def test_a_side_slip_angle_of_90_deg_is_refused():
+    # tan(pi / 2) is 1.6e16 in floating point, not infinite: the open bound (-90, 90) deg must be checked as such
+    mesh = extruded(cylinder(0.1, 40), 0.1)
+    for angle in (0.5 * math.pi, -0.5 * math.pi):
+        with pytest.raises(ValueError, match="slip_angle"):
+            rft3d.loads(mesh, 0.02, slip=0.1, omega=1.0, slip_angle=angle, medium=MEDIUM)
+        with pytest.raises(ValueError, match="slip_angle"):
+            rft3d.slip_curve(mesh, [0.1], 5.0, slip_angle=angle, medium=MEDIUM)
+
+
+def test_a_load_the_sand_cannot_carry_within_max_sinkage_has_no_loads():
+    # two slips whose equilibria lie either side of max_sinkage: the deeper one sinks past it (NaN loads and
+    # sinkage, status SANK), the other keeps its root and its loads
+    from rftcore.api.interaction import EquilibriumStatus
+
+    mesh = extruded(cylinder(0.1, 80), 0.1)
+    kw = dict(slip=np.array([0.1, 0.6]), omega=1.0, slip_angle=0.2, medium=MEDIUM)
+    free = rft3d.sinkage_equilibrium(mesh, 5.0, **kw)
+    assert np.all(free["status"] == EquilibriumStatus.OK)
+    deep = int(np.argmax(free["sinkage"]))
+    capped = rft3d.sinkage_equilibrium(mesh, 5.0, max_sinkage=float(np.mean(free["sinkage"])), **kw)
+    assert capped["status"][deep] == EquilibriumStatus.SANK
+    for key in ("sinkage", *rft3d.LOAD_KEYS):
+        assert np.isnan(capped[key][deep]), key
+        assert capped[key][1 - deep] == pytest.approx(free[key][1 - deep], rel=1e-9, abs=1e-12), key
+
+
+def test_slip_curve_reports_the_phase_averaged_loads_at_its_equilibrium():
+    # a grousered wheel (its loads depend on the phase): every column is the load of loads() at the curve's
+    # sinkage, averaged over the same phases, and that load carries the weight
+    mesh = extruded(grousered(0.1, 8, 0.012, 0.005, segment_length=0.006), 0.1)
+    kw = dict(slip_angle=0.2, medium=MEDIUM, gravity=3.71, phase_average=4)
+    curve = rft3d.slip_curve(mesh, [0.1, 0.4], 5.0, omega=1.0, **kw)
+    assert np.all(curve["status"] == 0)
+    back = rft3d.loads(mesh, curve["sinkage"], slip=curve["slip"], omega=1.0, **kw)
+    np.testing.assert_allclose(back["fz"], 5.0 * 3.71, rtol=1e-9)
+    names = dict(drawbar_pull="fx", lateral_force="fy", torque="torque", mx="mx", mz="mz", n_contact="n_contact")
+    for column, key in names.items():
+        np.testing.assert_allclose(curve[column], back[key], rtol=1e-12, atol=1e-12, err_msg=column)
+    np.testing.assert_allclose(curve["power"], back["torque"] * 1.0, rtol=1e-12)
+    assert np.all(np.abs(curve["mz"]) > 1e-6)  # side slip: a yaw moment, not just a rolling one

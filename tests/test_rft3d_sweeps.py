@@ -289,3 +289,109 @@ def test_what_the_3d_law_does_not_read_or_cannot_average_is_refused_before_any_s
     with pytest.raises(ValueError, match="whole_periods = True: applies under the 2D law"):
         condition_cube(four_spoke(BEND, 0.1, 4), CONDITIONS, SOLVER, {"omega": [0.8]}, mesh=MESH, whole_periods=True)
     assert ran == []
+
+
+@pytest.mark.parametrize(
+    "z, x, status",
+    [
+        # stalled (held by a pull equal to its thrust): x creeps by nm, far under the floor 1e-3 omega R_out
+        (lambda t: -0.05 + 0.0 * t, lambda t: 1e-9 * t**2, Status.OK),
+        # sank 2 mm in the window's first half, then held: the window still holds the transient
+        (lambda t: -0.05 - 8e-4 * np.clip(t - 5.0, 0.0, 2.5), lambda t: 0.1 * t, Status.NO_STEADY_STATE),
+        # forward and slowing down, backward and slowing down: not settled, but not running away either
+        (lambda t: -0.05 + 0.0 * t, lambda t: 0.1 * t - 1e-3 * t**2, Status.NO_STEADY_STATE),
+        (lambda t: -0.05 + 0.0 * t, lambda t: -0.1 * t + 1e-3 * t**2, Status.NO_STEADY_STATE),
+    ],
+)
+def test_the_3d_window_rule_at_rest_after_a_transient_and_while_slowing_down(z, x, status):
+    # the rule of docs/rft3d.md on motions written here: the floors set the scale of a wheel at rest, the
+    # vertical drift is that of the whole window, RUNAWAY only going backwards ever faster
+    t = np.linspace(0.0, 10.0, 2001)
+    energy = 5.0 * t
+    assert rft3d.window_status(t, x(t), z(t), energy, 5.0, 10.0, 1e-4, 5e-3, 1e-3) == status
+
+
+def _written_run(monkeypatch, capacity, duration=9.0, n_rows=1001, code=Status.OK):
+    """simulate on a trajectory written here (linear in t, where the trapezoid rule is exact) in place of the
+    integrator's, stored as the kernel stores it: row i at i % capacity."""
+    v, p, h0, c = 0.05, 3.0, 0.07, 1e-3  # m/s, W, m, m/s (a slow rise, within steady_rtol of v)
+
+    def write(y0, t_end, *args):
+        traj = args[-1]
+        for i, t in enumerate(np.linspace(0.0, t_end, n_rows)):
+            row = np.zeros(rft3d.N_TRAJ3)
+            row[[rft3d.T_T, rft3d.T_VX, rft3d.T_X, rft3d.T_Z, rft3d.T_E]] = t, v, v * t, h0 + c * t, p * t
+            row[[rft3d.T_FY, rft3d.T_MX, rft3d.T_MZ]] = 1.0 + 2.0 * t, 3.0 - t, 0.5 + 4.0 * t
+            traj[i % traj.shape[0]] = row
+        return int(code), n_rows, n_rows, t_end
+
+    monkeypatch.setattr(rft3d, "integrate_planar", write)
+    if capacity is not None:
+        monkeypatch.setattr(rft3d, "TRAJECTORY_CAPACITY", capacity)
+    solver = SolverSettings(averaging="exact", duration=duration, steady_rtol=0.05)
+    return rft3d.simulate(MESH, CONDITIONS, solver, medium=MEDIUM), (v, p, h0, c)
+
+
+@pytest.mark.parametrize("capacity", [None, 700])  # 700 rows: the ring buffer wraps, the window (437) still fits
+def test_averages_over_whole_tread_periods_of_a_written_trajectory(monkeypatch, capacity):
+    # 9 s at 0.8 rad/s: the second half (4.5 s) holds 2 whole tread periods (pi / 2 / 0.8 = 1.96 s), not 3
+    r, (v, p, h0, c) = _written_run(monkeypatch, capacity)
+    period = 0.5 * math.pi / CONDITIONS.omega
+    t0, t1 = 9.0 - 2 * period, 9.0
+    assert r["status"] == Status.OK
+    assert r["t_first"] == pytest.approx(t0, rel=1e-12) and r["t_last"] == t1
+    mid = 0.5 * (t0 + t1)  # the mean of a linear function over the window
+    want = dict(v_avg=v, power_avg=p, axle_height_avg=h0 + c * mid, sinkage_avg=MESH.outer_radius - h0 - c * mid)
+    want.update(fy_avg=1.0 + 2.0 * mid, mx_avg=3.0 - mid, mz_avg=0.5 + 4.0 * mid)
+    want.update(slip=1.0 - v / (CONDITIONS.omega * MESH.outer_radius))
+    for key, value in want.items():
+        assert r[key] == pytest.approx(value, rel=1e-11), key
+
+
+def test_a_failed_integration_keeps_its_status_and_has_no_averages(monkeypatch):
+    # the integrator's own failure (here its step budget) over a motion that would have looked settled
+    r, _ = _written_run(monkeypatch, None, code=Status.STEP_BUDGET)
+    assert r["status"] == Status.STEP_BUDGET
+    assert all(math.isnan(r[k]) for k in ("v_avg", "power_avg", "axle_height_avg", "fy_avg", "t_first"))
+    # and the real integrator out of steps
+    real = rft3d.simulate(MESH, CONDITIONS, SolverSettings(averaging="exact", exact_turns=4, max_steps=30))
+    assert real["status"] == Status.STEP_BUDGET and math.isnan(real["v_avg"])
+
+
+def test_a_run_shorter_than_two_tread_periods_is_refused():
+    # 1.5 tread periods: the second half (0.75 of one) would hold no whole period to average
+    period = 0.5 * math.pi / CONDITIONS.omega
+    with pytest.raises(ValueError, match="must be >= 2 tread periods"):
+        rft3d.simulate(MESH, CONDITIONS, SolverSettings(averaging="exact", duration=1.5 * period), medium=MEDIUM)
+
+
+def test_the_rig_spring_lifts_the_wheel():
+    # eq. 1.16: the spring carries spring_mass g of the weight, the sand the rest (the inertia stays the mass's)
+    from dataclasses import replace
+
+    r = rft3d.sweep(MESH, [CONDITIONS, replace(CONDITIONS, spring_mass=10.0)], SOLVER, medium=MEDIUM)
+    assert np.all(r["status"] == 0)
+    assert r["sinkage_avg"][1] < 0.9 * r["sinkage_avg"][0]  # half the weight on the sand: a shallower ride
+
+
+def test_a_sweep_over_two_gravities_runs_each_point_in_its_own_sand():
+    # the mesh is packed once per gravity (xi_n scales with g): each point as it runs alone
+    from dataclasses import replace
+
+    conds = [CONDITIONS, replace(CONDITIONS, gravity=9.81)]
+    swept = rft3d.sweep(MESH, conds, SOLVER, medium=MEDIUM)
+    for i, c in enumerate(conds):
+        ref = alone(c, 0.0)
+        for key in ("status", "v_avg", "power_avg", "axle_height_avg"):
+            assert swept[key][i] == ref[key], key
+
+
+def test_a_run_that_has_not_settled_to_the_stated_tolerance_has_no_averages():
+    # the wheel that settles to 5% (SOLVER) has not to 1e-7 after 4 turns: its window's halves differ, so no
+    # numbers are stored, and its status says why (not a runaway: it rolls forward at a steady pace)
+    strict = SolverSettings(averaging="exact", exact_turns=4, steady_rtol=1e-7)
+    assert alone(CONDITIONS, 0.0)["status"] == Status.OK
+    r = alone(CONDITIONS, 0.0, solver=strict)
+    assert r["status"] == Status.NO_STEADY_STATE
+    assert all(math.isnan(r[k]) for k in ("v_avg", "power_avg", "slip", "axle_height_avg", "fy_avg", "mz_avg"))
+    assert 0.5 * r["t_last"] <= r["t_first"] < r["t_last"]  # the window it tested (in the second half) is reported
