@@ -10,6 +10,7 @@ import trimesh
 
 from rftcore import GENERIC_SAND, cylinder, four_spoke, superball
 from rftcore.api import rft3d
+from rftcore.api.interaction import EquilibriumStatus
 from rftcore.cli import main
 from rftcore.kernels.rft3d import (
     L3_CONTACT,
@@ -486,8 +487,6 @@ def test_a_side_slip_angle_of_90_deg_is_refused():
 def test_a_load_the_sand_cannot_carry_within_max_sinkage_has_no_loads():
     # two slips whose equilibria lie either side of max_sinkage: the deeper one sinks past it (NaN loads and
     # sinkage, status SANK), the other keeps its root and its loads
-    from rftcore.api.interaction import EquilibriumStatus
-
     mesh = extruded(cylinder(0.1, 80), 0.1)
     kw = dict(slip=np.array([0.1, 0.6]), omega=1.0, slip_angle=0.2, medium=MEDIUM)
     free = rft3d.sinkage_equilibrium(mesh, 5.0, **kw)

@@ -5,6 +5,7 @@ api.cubes.condition_cube with a mesh, and the CLI's ``rft sweep --model rft3d`` 
 import json
 import math
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -218,8 +219,6 @@ def test_cli_dynamic_slip_curve_under_the_3d_law(capsys):
 
 
 def test_condition_cube_matches_the_3d_medium_to_the_conditions_sand():
-    from dataclasses import replace
-
     from rftcore.model.media import medium
 
     mars = replace(CONDITIONS, medium=medium("mars_mms"))
@@ -238,8 +237,6 @@ def test_condition_cube_matches_the_3d_medium_to_the_conditions_sand():
 )
 def test_a_wheel_that_never_settles_in_the_sand_is_not_ok_and_has_no_averages(change, status):
     # the 2D law's statuses for the same runs, and no numbers stored for a motion that has not settled
-    from dataclasses import replace
-
     result = alone(replace(CONDITIONS, **change), 0.0, SolverSettings(averaging="exact", exact_turns=4))
     assert result["status"] == status
     for key in ("v_avg", "power_avg", "slip", "axle_height_avg", "fy_avg"):
@@ -266,8 +263,6 @@ def test_the_3d_window_is_settled_only_where_speed_power_and_height_are(z, x, st
 
 
 def test_what_the_3d_law_does_not_read_or_cannot_average_is_refused_before_any_step(monkeypatch):
-    from dataclasses import replace
-
     ran = []
     monkeypatch.setattr(rft3d, "integrate_planar", lambda *a: ran.append(a))
     cases = [
@@ -367,8 +362,6 @@ def test_a_run_shorter_than_two_tread_periods_is_refused():
 
 def test_the_rig_spring_lifts_the_wheel():
     # eq. 1.16: the spring carries spring_mass g of the weight, the sand the rest (the inertia stays the mass's)
-    from dataclasses import replace
-
     r = rft3d.sweep(MESH, [CONDITIONS, replace(CONDITIONS, spring_mass=10.0)], SOLVER, medium=MEDIUM)
     assert np.all(r["status"] == 0)
     assert r["sinkage_avg"][1] < 0.9 * r["sinkage_avg"][0]  # half the weight on the sand: a shallower ride
@@ -376,8 +369,6 @@ def test_the_rig_spring_lifts_the_wheel():
 
 def test_a_sweep_over_two_gravities_runs_each_point_in_its_own_sand():
     # the mesh is packed once per gravity (xi_n scales with g): each point as it runs alone
-    from dataclasses import replace
-
     conds = [CONDITIONS, replace(CONDITIONS, gravity=9.81)]
     swept = rft3d.sweep(MESH, conds, SOLVER, medium=MEDIUM)
     for i, c in enumerate(conds):
