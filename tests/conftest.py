@@ -26,21 +26,19 @@ def mars_earth():
 
 
 def integrate_point(args, i, stop_early, capacity=4096):
-    """Run point i of ``rftcore.api.packing.pack``'s arrays through the integrator as ``batch.run_points`` sets it up
-    for exact mode, with marker buffers that do not wrap; return (code, n_lin, n_ev, ev[:n_ev], tm, t_reached)."""
+    """Run point i of ``rftcore.api.packing.pack``'s arrays through the integrator with the settings
+    ``batch.run_points`` gives it in exact mode (``batch.point_settings``), early stop on or off, with marker buffers
+    that do not wrap; return (code, n_lin, n_ev, ev[:n_ev], tm, t_reached)."""
     import numpy as np
 
     from rftcore.kernels import layout as lay
+    from rftcore.kernels.batch import point_settings
     from rftcore.kernels.integrator import integrate
 
     row = args["solver_rows"][i].copy()
-    row[lay.S_STOP_AFTER] = 0
-    row[lay.S_T_END] = max(row[lay.S_T_END], row[lay.S_RUN_T_END])
-    row[lay.S_STOP_PERIODS] = args["periods"][i] if stop_early else 0
-    row[lay.S_STOP_RTOL] = args["steady_rtol"][i]
-    row[lay.S_STOP_V_FLOOR], row[lay.S_STOP_P_FLOOR] = args["v_floor"][i], args["p_floor"][i]
-    row[lay.S_STOP_CROSSING] = args["last"][i]
-    row[lay.S_STOP_THESIS_FIRST] = 0
+    row[lay.S_STOP_EARLY] = 1.0 if stop_early else 0.0
+    point = [args[k][i] for k in ("first", "last", "periods", "steady_rtol", "v_floor", "p_floor")]
+    row = point_settings(row, lay.MODE_EXACT, *point)
     j = args["geometry_index"][i]
     a, b = args["seg_offset"][j], args["seg_offset"][j + 1]
     va, vb = args["body_offset"][j], args["body_offset"][j + 1]

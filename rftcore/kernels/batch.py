@@ -58,6 +58,25 @@ _TOO_FEW_ROW = (TOO_FEW_CROSSINGS, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NA
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def point_settings(solver_row, mode, first, last, periods, steady_rtol, v_floor, p_floor):
+    """The settings row :func:`run_points` integrates one point with (a copy of ``solver_row``; the other arguments
+    are that point's values of run_points' arrays): no S_STOP_AFTER, the later of S_T_END and S_RUN_T_END, and,
+    with S_STOP_EARLY, the S_STOP_* columns of the early stop (:func:`rftcore.kernels.integrator.integrate`)."""
+    settings = solver_row.copy()
+    settings[S_STOP_AFTER] = 0
+    if settings[S_RUN_T_END] > settings[S_T_END]:
+        settings[S_T_END] = settings[S_RUN_T_END]
+    # Early stop: once the periodicity check passes and the thesis window is complete (or void).
+    settings[S_STOP_PERIODS] = periods if settings[S_STOP_EARLY] > 0.0 else 0
+    settings[S_STOP_RTOL] = steady_rtol
+    settings[S_STOP_V_FLOOR] = v_floor
+    settings[S_STOP_P_FLOOR] = p_floor
+    settings[S_STOP_CROSSING] = last
+    settings[S_STOP_THESIS_FIRST] = first if mode == MODE_THESIS else 0
+    return settings
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_points(
     start,
     stop,
@@ -134,17 +153,9 @@ def run_points(
         lin = np.empty((marker_capacity, N_MARKER))
         ev = np.empty((marker_capacity, N_MARKER))
         tm = np.empty((N_TIME_MARKS, N_MARKER))
-        settings = solver_rows[i].copy()
-        settings[S_STOP_AFTER] = 0
-        if settings[S_RUN_T_END] > settings[S_T_END]:
-            settings[S_T_END] = settings[S_RUN_T_END]
-        # Early stop: once the periodicity check below passes and the thesis window is complete (or void).
-        settings[S_STOP_PERIODS] = periods[i] if settings[S_STOP_EARLY] > 0.0 else 0
-        settings[S_STOP_RTOL] = steady_rtol[i]
-        settings[S_STOP_V_FLOOR] = v_floor[i]
-        settings[S_STOP_P_FLOOR] = p_floor[i]
-        settings[S_STOP_CROSSING] = last[i]
-        settings[S_STOP_THESIS_FIRST] = first[i] if mode[i] == MODE_THESIS else 0
+        settings = point_settings(
+            solver_rows[i], mode[i], first[i], last[i], periods[i], steady_rtol[i], v_floor[i], p_floor[i]
+        )
         code, n_lin, n_ev, _, n_steps, n_rhs, t_reached = integrate(
             y0[i],
             settings,
