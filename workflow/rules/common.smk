@@ -1,4 +1,6 @@
+import gc
 import json
+import threading
 from pathlib import Path
 
 from snakemake.utils import min_version
@@ -35,6 +37,21 @@ SWEEP_STUDIES = [s for s in STUDY_DESIGNS if s in config]
 _medium_files = file_digests(config["medium"])
 MEDIUM = json.dumps({"medium": config["medium"], "files": _medium_files}) if _medium_files else config["medium"]
 REPORT_FRONT_PAGE = str(Path(workflow.basedir) / "workflow/report/front_page.md")
+
+
+def end_job_process_promptly():
+    """Run where a job's own process (spawned or remote) shuts down, before its threads are joined: that process
+    ran its one job, yet would wait about 0.9 s for the 1 s timer Snakemake's job rate limiter arms each scheduling
+    pass, and about 0.5 s for the interpreter's last garbage collections over the ~10^6 objects of Snakemake,
+    xarray and Numba. Cancel the timers and freeze the heap (the OS frees it): about 1.3 s of every job."""
+    for timer in threading.enumerate():
+        if isinstance(timer, threading.Timer):
+            timer.cancel()
+    gc.freeze()
+
+
+if not workflow.is_main_process and hasattr(threading, "_register_atexit"):
+    threading._register_atexit(end_job_process_promptly)
 
 
 def study_params(study):
