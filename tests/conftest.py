@@ -25,6 +25,16 @@ def mars_earth():
     return mars, earth
 
 
+@pytest.fixture(scope="session")
+def tiny_run(tmp_path_factory):
+    """Every target of the tiny config (``workflow_runs.TINY``), built once for the session with ``-c2``."""
+    from workflow_runs import TINY, snakemake, workdir
+
+    path = workdir(tmp_path_factory.mktemp("tiny_c2"), TINY)
+    snakemake(path, "-c2")
+    return path
+
+
 def integrate_point(args, i, stop_early, capacity=4096):
     """Run point i of ``rftcore.api.packing.pack``'s arrays through the integrator with the settings
     ``batch.run_points`` gives it in exact mode (``batch.point_settings``), early stop on or off, with marker buffers

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from test_workflow import TINY, snakemake, workdir
+from workflow_runs import TINY, snakemake, workdir
 
 from rftcore.api.cubes import VARIABLES, run_chunk
 from rftcore.model.status import Status

@@ -17,7 +17,7 @@ import math
 from pathlib import Path
 
 import pytest
-from test_workflow import snakemake, workdir
+from workflow_runs import snakemake, workdir
 
 from rftcore.config import ConfigError, load_yaml, validate_config
 

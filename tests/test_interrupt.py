@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pytest
 import xarray as xr
-from test_workflow import SNAKEMAKE, TINY, planned_jobs, snakemake, workdir
+from workflow_runs import SNAKEMAKE, TINY, planned_jobs, snakemake, workdir
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = {**TINY, "chunk_size": 2}  # four_spoke: 8 points -> 4 chunks of 2

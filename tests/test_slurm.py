@@ -2,9 +2,9 @@
 
 A module-scoped fixture starts munged, slurmctld and slurmd on this machine (tests/slurm_cluster.py;
 Debian's slurm-wlm and munge, installed with apt-get when missing) and stops them afterwards. The tiny
-config of test_workflow then runs through the profile, with one broken chunk beside it and
---keep-going: the cubes must equal those of a local run, and the failed job must fail the workflow
-and be named with its logs (one run for both keeps the module near 2 minutes on 2 cores).
+config (tests/workflow_runs.py) then runs through the profile, with one broken chunk beside it and
+--keep-going: the cubes must equal those of the session's local run (conftest's tiny_run, built in the
+meantime), and the failed job must fail the workflow and be named with its logs (one run for both).
 
 In CI (CI=true) these tests never skip: they install what is missing (CI runs as root) or fail.
 Elsewhere they skip, saying why, where root or apt-get is missing.
@@ -24,7 +24,7 @@ from pathlib import Path
 import pytest
 import xarray as xr
 from slurm_cluster import install_packages, single_node_cluster, why_unavailable
-from test_workflow import ROOT, SWEEP_STUDIES, TINY, snakemake, workdir
+from workflow_runs import ROOT, SWEEP_STUDIES, TINY, snakemake, workdir
 
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 PROFILE = ROOT / "profiles/slurm"
@@ -53,17 +53,18 @@ def slurm(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def slurm_run(slurm, tmp_path_factory):
-    """The tiny config's cubes and one broken chunk through the SLURM profile, with --keep-going;
-    meanwhile (in a thread) a local run of the cubes."""
-    local = workdir(tmp_path_factory.mktemp("local"), TINY)
+def slurm_run(slurm, request, tmp_path_factory):
+    """The tiny config's cubes and one broken chunk through the SLURM profile, with --keep-going; meanwhile the
+    session's local run of the tiny config (``tiny_run``, -c2), which the SLURM cubes must equal."""
     remote = workdir(tmp_path_factory.mktemp("on_slurm"), TINY)
     started = time.monotonic()
     with ThreadPoolExecutor(1) as pool:  # the SLURM run mostly waits on squeue polls: overlap the two
-        local_run = pool.submit(snakemake, local, "-c2", *CUBES)
-        out = snakemake(remote, *TEST_CLUSTER, "--keep-going", "--retries", "0", *CUBES, BROKEN, check=False)
-        local_run.result()
-    print(f"tiny cubes, local -c2 and through SLURM at once: {time.monotonic() - started:.0f} s")
+        slurm_job = pool.submit(
+            snakemake, remote, *TEST_CLUSTER, "--keep-going", "--retries", "0", *CUBES, BROKEN, check=False
+        )
+        local = request.getfixturevalue("tiny_run")  # built now unless an earlier module asked for it
+        out = slurm_job.result()
+    print(f"tiny cubes through SLURM beside the local run: {time.monotonic() - started:.0f} s")
     return local, remote, out
 
 

@@ -1,17 +1,13 @@
 """The Snakemake workflow end to end on a tiny config, in temporary directories (subprocess).
 
-One module-scoped run (-c2) builds every target of the tiny config; other
-tests reuse it: the cubes' dimensions and attributes, a rerun that does
-nothing, -c1 giving identical cubes, which jobs a config change reruns, the
-full default DAG as a dry run, the linter, and invalid configs rejected
-before any job.
+The session's one run of the tiny config (-c2, ``tiny_run`` in conftest.py) builds every target; these tests
+reuse it: the cubes' dimensions and attributes, a rerun that does nothing, -c1 giving identical cubes, which jobs
+a config change reruns, the full default DAG as a dry run, the linter, and invalid configs rejected before any
+job.
 """
 
 import json
-import os
 import shutil
-import subprocess
-import sys
 import tomllib
 from dataclasses import replace
 from pathlib import Path
@@ -20,119 +16,11 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from workflow_runs import ROOT, SWEEP_STUDIES, TINY, planned_jobs, snakemake, workdir
 
 from rftcore import studies
 from rftcore.config import validate_config
-
-ROOT = Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile")]
-SWEEP_STUDIES = ("four_spoke", "length_study", "mass_study", "superball", "triangle_wheel")
-TINY = {
-    "chunk_size": 5,
-    "solver": {"exact_turns": 5},
-    "stress_maps": {
-        "beta_deg": {"start": -90, "stop": 90, "step": 30},
-        "gamma_deg": {"start": -90, "stop": 90, "step": 30},
-        "gamma_extended_deg": {"start": -90, "stop": 270, "step": 45},
-    },
-    "four_spoke": {"bend_angle_deg": [120, 160, 200, 240], "omega": [4.0, 6.0], "length": 0.2, "mass": 30.0},
-    "length_study": {"bend_angle_deg": [150, 230], "omega": [4.0, 6.0], "length": [0.15, 0.2], "mass": 30.0},
-    "mass_study": {"bend_angle_deg": [150, 230], "omega": [5.0], "length": 0.2, "mass": [30.0, 40.0]},
-    "superball": {"chi": [0.7, 2.0], "omega": [4.0, 6.0], "radius": 0.15, "mass": 20.0, "n_segments": 40},
-    "triangle_wheel": {"vertex_depth_fraction": [0.3, 0.6], "omega": [5.0], "height": 0.3, "width": 0.05, "mass": 30.0},
-    "triangle_pulled": {"n_depths": 5, "segments_per_bar": 5},
-    "animations": {"frames": 3, "dpi": 30},
-    "scaling": {
-        "tight_rtol": 1e-6,
-        "tight_atol": 1e-9,
-        "tight_turns": 3.0,
-        "figure_points": 200,
-        "n_random": 2,
-        "collapse_tight_rtol_four_spoke": 1e-5,
-        "collapse_tight_rtol_superball": 1e-6,
-        "superball_segments": 40,
-        "zeta_factors": [1.0, 10.0],
-        "cylinder_segments": 200,
-        "cylinder_turns": 2.0,
-        "cylinder_rtol": 1e-4,
-    },
-    "experiments": {"n_drawbar": 2, "n_drawbar_cylinder": 2, "fit_zeta": False, "cylinder_treatments": False},
-    "convergence": {
-        "segments_per_bar": [5, 10, 45],
-        "rtol": [1e-3, 1e-4, 1e-5],
-        "reference_rtol": 1e-5,
-        "table_2_1_length": 0.2,
-        "table_2_1_factors": [2],
-        "table_2_1_bend_angle_deg": {"start": 150, "stop": 230, "step": 80},
-        "wheels": [
-            {"name": "tiny", "wheel": {"design": "four-spoke", "bend_angle_deg": 150.0, "length": 0.1}}
-            | {"omega": 3.0, "mass": 10.0, "tread_width": 0.05}
-        ],
-    },
-    "optimise": {"omegas": [4.0], "plane_omega": 6.0, "pareto_omega": 4.0, "population": 8, "generations": 2},
-    "design_map": {"omega": [5.0], "mass": [30.0], "drawbar_fraction": [0.0], "gravity": [9.81, 1.62], "budget": 8},
-    "uncertainty": {
-        "probabilities": [0.16, 0.5, 0.84],
-        "omegas": [4.0],
-        "budget": 8,
-        "tight_rtol": 1e-6,
-        "tight_atol": 1e-9,
-        "tight_turns": 3.0,
-        "chapter_3_wheels": ["four_spoke_small"],
-    },
-    "media": {"media": ["generic", "poppy_lp"], "bend_angle_deg": [150, 230], "omega": [5.0], "segments_per_bar": 9},
-    "rate_effects": {"omega_ratio": [0.2, 1.0], "segments_per_bar": 6},
-    "wheel_sweeps": {
-        "sweeps": [
-            {
-                "name": "lobes",
-                "wheel": {"design": "polar", "r": "0.1*(1 + 0.1*cos(6*phi))", "n_segments": 48},
-                "tread_width": 0.05,
-                "omega": [2.0, 3.0],
-                "mass": 3.0,
-            },
-            {
-                "name": "lobes_3d",
-                "wheel": {"design": "polar", "r": "0.1*(1 + 0.1*cos(6*phi))", "n_segments": 24},
-                "tread_width": 0.05,
-                "omega": 2.0,
-                "mass": 3.0,
-                "model": "rft3d",
-                "slip_angle_deg": [0.0, 15.0],
-            },
-        ]
-    },
-}
-
-
-def workdir(path: Path, overrides: dict) -> Path:
-    (path / "config").mkdir(parents=True, exist_ok=True)
-    shutil.copy(ROOT / "config/config.yaml", path / "config/config.yaml")
-    if not (path / "data").exists():  # the default config's outline files, relative to the working directory
-        (path / "data").symlink_to(ROOT / "data")
-    (path / "tiny.yaml").write_text(yaml.safe_dump(overrides))
-    return path
-
-
-def snakemake(path: Path, *args, check=True):
-    env = dict(os.environ, NUMBA_CACHE_DIR=os.environ.get("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache")))
-    proc = subprocess.run(
-        [*SNAKEMAKE, "--directory", str(path), "--configfile", str(path / "tiny.yaml"), *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=900,
-    )
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
-    return proc
-
-
-@pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory):
-    path = workdir(tmp_path_factory.mktemp("tiny_c2"), TINY)
-    snakemake(path, "-c2")
-    return path
+from rftcore.studies.sweep_cubes import chunk_count
 
 
 def test_every_study_output_exists(tiny_run):
@@ -278,28 +166,19 @@ def test_a_new_git_revision_alone_reruns_nothing(tiny_run, tmp_path, monkeypatch
 
 
 def test_one_and_two_cores_give_identical_cubes(tiny_run, tmp_path):
+    """-c1 runs the chunks one after the other, -c2 two at a time, finishing in any order: the cubes of the
+    studies swept in more than one chunk (the others' single chunk is the same job either way) are identical."""
+    config = validate_config(dict(TINY), ROOT / "workflow/schemas/config.schema.yaml")
+    multi = [s for s in SWEEP_STUDIES if chunk_count(s, config) > 1]
+    assert multi == ["four_spoke", "length_study"]
     path = workdir(tmp_path, TINY)
-    snakemake(path, "-c1", *[f"results/{s}/cube.nc" for s in SWEEP_STUDIES])
-    for study in SWEEP_STUDIES:
+    snakemake(path, "-c1", *[f"results/{s}/cube.nc" for s in multi])
+    for study in multi:
         with (
             xr.open_dataset(tiny_run / f"results/{study}/cube.nc") as a,
             xr.open_dataset(path / f"results/{study}/cube.nc") as b,
         ):
             xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())  # data and variable attributes
-
-
-def planned_jobs(text: str) -> dict:
-    """Rule -> job count from a dry run's job-stats table."""
-    jobs, inside = {}, False
-    for line in text.splitlines():
-        words = line.split()
-        if words[:2] == ["job", "count"]:
-            inside = True
-        elif inside and len(words) == 2 and words[1].isdigit():
-            if words[0] == "total":
-                break
-            jobs[words[0]] = int(words[1])
-    return jobs
 
 
 def test_a_config_change_reruns_only_its_study(tiny_run, tmp_path):
