@@ -590,13 +590,15 @@ def integrate(
         traj_y[0, :] = y
         n_traj = 1
     prev = (t, y[1], y[2], y[3], y[4], _lowest_depth(t, y, body_x, body_z, omega), 0.0, 0.0)  # see _advance
-    n_lin = 0
-    n_ev = 0
+    # The counters the callees take are int64 from the start, not the literal 0: Numba's type inference would
+    # first compile each callee for Literal[int](0) too, a second compilation of each that no run uses.
+    n_lin = np.int64(0)
+    n_ev = np.int64(0)
     tm[:, :] = math.nan
-    j_tm = 0
+    j_tm = np.int64(0)
     settled_marks = np.full((_SETTLED_MARKS.shape[0], N_MARKER), math.nan)
-    j_sm = 0  # settled marks recorded
-    k_sm = 0  # settled checkpoints tried
+    j_sm = np.int64(0)  # settled marks recorded
+    k_sm = np.int64(0)  # settled checkpoints tried
     n_lin_checked = 0
     n_ev_checked = 0
     n_passes = 0

@@ -56,12 +56,13 @@ class WheelMesh:
 
     def kernel_arrays(self) -> tuple:
         """(cx, cy, cz, nx, ny, nz, area) of the faces that meet sand (not :attr:`covered`): contiguous float64
-        arrays (m, unit normal, m^2)."""
+        arrays (m, unit normal, m^2), each a writable copy: trimesh's cached arrays are read-only, and Numba compiles
+        a kernel once more for a read-only argument."""
         keep = slice(None) if self.covered is None else ~self.covered
         c = np.asarray(self.mesh.triangles_center, dtype=np.float64)[keep]
         n = np.asarray(self.mesh.face_normals, dtype=np.float64)[keep]
         a = np.asarray(self.mesh.area_faces, dtype=np.float64)[keep]
-        return tuple(np.ascontiguousarray(v) for v in (c[:, 0], c[:, 1], c[:, 2], n[:, 0], n[:, 1], n[:, 2], a))
+        return tuple(np.array(v, order="C") for v in (c[:, 0], c[:, 1], c[:, 2], n[:, 0], n[:, 1], n[:, 2], a))
 
     def tread_period(self) -> float:
         """The turn (rad) after which the wheel looks the same (as :func:`rftcore.api.interaction.tread_period`)."""
