@@ -363,7 +363,7 @@ def test_planar_rhs_and_integrator_against_numpy_and_scipy():
     mesh = extruded(four_spoke(150 * math.pi / 180, 0.1, segments_per_bar=3), 0.1, plate_thickness=0.005)
     omega, mass, g, drawbar, tan_a = 1.2, 8.0, 3.71, 0.5, math.tan(0.1)
     params = np.zeros(N_DPARAMS)
-    params[:] = omega, mass, g, drawbar, 1.0, tan_a, MEDIUM.xi_n(g), MEDIUM.mu_surf, 0.05  # with the ramp
+    params[:] = omega, mass, g, drawbar, 1.0, tan_a, MEDIUM.xi_n(g), MEDIUM.mu_surf, 0.05, 0.0  # ramp, no v limit
     arrays = mesh.kernel_arrays()
 
     def twin_rhs(t, y):

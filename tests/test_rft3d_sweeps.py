@@ -16,6 +16,7 @@ from rftcore.api import rft3d
 from rftcore.api.cubes import condition_cube
 from rftcore.api.settings import SolverSettings
 from rftcore.cli import main
+from rftcore.kernels import rft3d as k3d
 from rftcore.model.media3d import Medium3D
 from rftcore.model.mesh import extruded
 from rftcore.model.status import Status
@@ -239,6 +240,9 @@ def test_a_wheel_that_never_settles_in_the_sand_is_not_ok_and_has_no_averages(ch
     # the 2D law's statuses for the same runs, and no numbers stored for a motion that has not settled
     result = alone(replace(CONDITIONS, **change), 0.0, SolverSettings(averaging="exact", exact_turns=4))
     assert result["status"] == status
+    # ended at the step where the axle passed the runaway speed (10 m/s), as the 2D integrator ends it: the fall
+    # from 200 m once ran on through its landing at 38 m/s, 159,084 steps, to be judged from the stored rows
+    assert result["n_steps"] < 50
     for key in ("v_avg", "power_avg", "slip", "axle_height_avg", "fy_avg"):
         assert math.isnan(result[key]), key
     assert rft3d.simulate(MESH, CONDITIONS, SOLVER, medium=MEDIUM)["status"] == Status.OK  # the same wheel settles
@@ -314,9 +318,9 @@ def _written_run(monkeypatch, capacity, duration=9.0, n_rows=1001, code=Status.O
     def write(y0, t_end, *args):
         traj = args[-1]
         for i, t in enumerate(np.linspace(0.0, t_end, n_rows)):
-            row = np.zeros(rft3d.N_TRAJ3)
-            row[[rft3d.T_T, rft3d.T_VX, rft3d.T_X, rft3d.T_Z, rft3d.T_E]] = t, v, v * t, h0 + c * t, p * t
-            row[[rft3d.T_FY, rft3d.T_MX, rft3d.T_MZ]] = 1.0 + 2.0 * t, 3.0 - t, 0.5 + 4.0 * t
+            row = np.zeros(k3d.N_TRAJ3)
+            row[[k3d.T_T, k3d.T_VX, k3d.T_X, k3d.T_Z, k3d.T_E]] = t, v, v * t, h0 + c * t, p * t
+            row[[k3d.T_FY, k3d.T_MX, k3d.T_MZ]] = 1.0 + 2.0 * t, 3.0 - t, 0.5 + 4.0 * t
             traj[i % traj.shape[0]] = row
         return int(code), n_rows, n_rows, t_end
 

@@ -31,6 +31,7 @@ from rftcore.kernels.rft3d import (
     D_RAMP,
     D_SPRING_MASS,
     D_TAN_SLIP,
+    D_V_LIMIT,
     D_XI_N,
     L3_CONTACT,
     L3_FX,
@@ -49,8 +50,6 @@ from rftcore.kernels.rft3d import (
     T_MX,
     T_MZ,
     T_T,
-    T_VX,
-    T_VZ,
     T_X,
     T_Z,
     integrate_planar,
@@ -399,6 +398,7 @@ def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solve
     params[D_XI_N] = packed.xi_n
     params[D_MU_SURF] = packed.mu_surf
     params[D_RAMP] = packed.ramp
+    params[D_V_LIMIT] = runaway_speed(mesh, conditions, solver)  # checked at every step, as the 2D integrator does
     sink = solver.sink_limit if solver.sink_limit is not None else 10.0 * mesh.outer_radius
     traj = np.empty((TRAJECTORY_CAPACITY, N_TRAJ3))
     y0 = np.array([0.0, 0.0, 0.0, float(conditions.initial_axle_height), 0.0])
@@ -429,9 +429,6 @@ def _run_packed(mesh: WheelMesh, packed: Packed3D, conditions: Conditions, solve
     window = half if mesh.symmetry == 0 else max(period, math.floor(half / period) * period)
     t0 = t_end - window
     t = traj[:, T_T]
-    if np.max(np.hypot(traj[:, T_VX], traj[:, T_VZ])) > runaway_speed(mesh, conditions, solver):
-        result["status"] = Status.RUNAWAY  # as the 2D law: faster than any wheel driven through sand
-        return result
     if t[0] > t0:  # more steps than the ring buffer holds in the window: a budget, as max_steps
         result["status"] = Status.STEP_BUDGET
         return result

@@ -48,7 +48,7 @@ from rftcore.kernels.integrator import (
     _step_end,
     _step_size,
 )
-from rftcore.kernels.layout import NON_FINITE, OK, SANK, STEP_BUDGET, STEP_UNDERFLOW
+from rftcore.kernels.layout import NON_FINITE, OK, RUNAWAY, SANK, STEP_BUDGET, STEP_UNDERFLOW
 
 #: The 20 monomials T_k of the fits, as exponents of (x1, x2, x3), in the coefficient table's order
 #: (1, x1, x2, x3, x1^2, x2^2, x3^2, x1x2, x2x3, x3x1, x1^3, x2^3, x3^3, x1x2^2, x2x1^2, x2x3^2, x3x2^2, x3x1^2,
@@ -360,7 +360,8 @@ D_TAN_SLIP = 5  # tan of the side-slip angle
 D_XI_N = 6  # N/m^3
 D_MU_SURF = 7
 D_RAMP = 8  # the leading rule's ramp (see _phase_loads)
-N_DPARAMS = 9
+D_V_LIMIT = 9  # m/s, an axle speed above this ends the run as RUNAWAY (0: no limit), as layout.S_V_LIMIT
+N_DPARAMS = 10
 
 # Columns of an output row.
 T_T = 0
@@ -432,7 +433,8 @@ def integrate_planar(y0, t_end, rtol, atol, max_step, max_steps, z_floor, cx, cy
     """Integrate (v_x, v_z, x, z, E) from t = 0 over [0, t_end] with ode45's method and step control.
 
     ``traj`` float64[n_cap, N_TRAJ3] is a ring buffer of output rows (the step ends, with the loads F_y, M_x,
-    M_z there).  Returns (status code of :mod:`rftcore.kernels.layout`, rows written,
+    M_z there).  The run ends early as ``SANK`` below ``z_floor`` and as ``RUNAWAY`` where the axle's speed
+    exceeds ``params[D_V_LIMIT]``.  Returns (status code of :mod:`rftcore.kernels.layout`, rows written,
     steps, t reached).
     """
     n_state = 5
@@ -446,7 +448,7 @@ def integrate_planar(y0, t_end, rtol, atol, max_step, max_steps, z_floor, cx, cy
     power = 0.2
     t = 0.0
     planar_rhs(t, y, K[0], cx, cy, cz, nx, ny, nz, area, coeffs, params, acc)
-    n_out = _store(traj, 0, t, y, acc)
+    n_out = _store(traj, np.int64(0), t, y, acc)  # int64 as in the loop: one compilation of _store, not two
     absh = _initial_step(t, t_end, hmax, y, K[0], threshold, rtol, power)
     n_steps = 0
     done = False
@@ -481,6 +483,9 @@ def integrate_planar(y0, t_end, rtol, atol, max_step, max_steps, z_floor, cx, cy
         n_out = _store(traj, n_out, tnew, ynew, acc)  # acc: the loads of the last evaluation, f(t_new, y_new)
         if ynew[3] < z_floor:
             return SANK, n_out, n_steps, tnew
+        v_limit = params[D_V_LIMIT]
+        if v_limit > 0.0 and math.sqrt(ynew[0] * ynew[0] + ynew[1] * ynew[1]) > v_limit:
+            return RUNAWAY, n_out, n_steps, tnew
         if done:
             break
         if nofailed:
