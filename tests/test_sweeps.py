@@ -2,6 +2,7 @@
 
 import json
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -243,10 +244,16 @@ def test_whole_periods_leave_a_wheel_whose_lobes_are_copies_alone():
 
     solver = SolverSettings(averaging="exact", contact_smoothing=1e-4)
     base = Conditions(omega=3.0, mass=20.0, width=0.05)
-    for wheel in (four_spoke(150 * math.pi / 180, 0.25, segments_per_bar=10), cylinder(0.2, n_segments=60)):
-        plain = condition_cube(wheel, base, solver, {"omega": [1.0, 3.0]})
-        auto = condition_cube(wheel, base, solver, {"omega": [1.0, 3.0]}, whole_periods=True)
-        assert auto["periods"].values.tolist() == [4, 4]
+    # the cylinder spins in place (v ~ 4e-5 m/s): one turn is ok at both speeds and costs a quarter of eight turns'
+    # 2.7 million stiff steps (the omega 1 point of eight turns ends as step_budget)
+    cases = (
+        (four_spoke(150 * math.pi / 180, 0.25, segments_per_bar=10), solver),
+        (cylinder(0.2, n_segments=60), replace(solver, exact_turns=1.0)),
+    )
+    for wheel, run_solver in cases:
+        plain = condition_cube(wheel, base, run_solver, {"omega": [1.0, 3.0]})
+        auto = condition_cube(wheel, base, run_solver, {"omega": [1.0, 3.0]}, whole_periods=True)
+        assert plain["status"].values.tolist() == [0, 0] and auto["periods"].values.tolist() == [4, 4]
         xr.testing.assert_identical(auto.drop_vars("periods"), plain)
     four = four_spoke(2.6, 0.25)
     turn = 2 * math.pi  # s at omega 1: four periods of the four-spoke
