@@ -32,7 +32,7 @@ lint: venv
 	$(BIN)/lint-imports
 
 test: lint
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n $(CORES) --dist loadgroup
 
 benchmark: venv
 	$(BIN)/python benchmarks/bench_engine.py

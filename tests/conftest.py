@@ -25,6 +25,22 @@ def mars_earth():
     return mars, earth
 
 
+# `make test` runs the suite on two workers (pytest-xdist, --dist loadgroup): each test module stays on one worker
+# (its module-scoped fixtures are built once), the modules that share the session's tiny workflow run share one, and
+# the modules that run Snakemake go first, so that the long workflow group runs beside the in-process tests and not
+# alone at the end.
+WORKFLOW_MODULES = ("test_slurm", "test_workflow", "test_failing_points", "test_interrupt", "test_fuzz_config")
+SHARED_GROUPS = {"test_slurm": "tiny_workflow", "test_workflow": "tiny_workflow"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        module = item.module.__name__
+        item.add_marker(pytest.mark.xdist_group(SHARED_GROUPS.get(module, module)))
+    first = {m: i for i, m in enumerate(WORKFLOW_MODULES)}
+    items.sort(key=lambda item: first.get(item.module.__name__, len(first)))  # stable: the rest keep their order
+
+
 @pytest.fixture(scope="session")
 def tiny_run(tmp_path_factory):
     """Every target of the tiny config (``workflow_runs.TINY``), built once for the session with ``-c2``."""
