@@ -13,7 +13,8 @@ Needs root (slurmd starts job steps as the submitting user), Debian's `slurm-wlm
 packages; `install_packages()` adds them with apt-get. The configuration is the smallest that runs
 jobs without cgroups or an accounting database: `sacct` does not work on this cluster, so Snakemake's
 SLURM executor must query job states with squeue (`--slurm-status-command squeue`), and `MinJobAge`
-keeps finished jobs visible to squeue for 5 minutes.
+keeps finished jobs visible to squeue for an hour (the tests read every job's final state once the run and the
+session's tiny local run beside it are done, which took more than SLURM's default 5 minutes on two busy cores).
 """
 
 import os
@@ -164,7 +165,7 @@ JobCompType=jobcomp/none
 SchedulerType=sched/backfill
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core_Memory
-MinJobAge=300
+MinJobAge=3600
 ReturnToService=2
 MailProg=/bin/true
 {line} NodeAddr=127.0.0.1 State=UNKNOWN
