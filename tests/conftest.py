@@ -27,18 +27,24 @@ def mars_earth():
 
 # `make test` runs the suite on two workers (pytest-xdist, --dist loadgroup): each test module stays on one worker
 # (its module-scoped fixtures are built once), the modules that share the session's tiny workflow run share one, and
-# the modules that run Snakemake go first, so that the long workflow group runs beside the in-process tests and not
-# alone at the end.
-WORKFLOW_MODULES = ("test_slurm", "test_workflow", "test_failing_points", "test_interrupt", "test_fuzz_config")
+# the modules that run Snakemake (through ``workflow_runs.snakemake``) go first, the shared tiny run's group ahead,
+# so that the long workflow group runs beside the in-process tests and not alone at the end.
 SHARED_GROUPS = {"test_slurm": "tiny_workflow", "test_workflow": "tiny_workflow"}
+
+
+def runs_snakemake(module) -> bool:
+    """Whether a test module runs the workflow: it imports the one helper that starts Snakemake."""
+    import workflow_runs
+
+    return getattr(module, "snakemake", None) is workflow_runs.snakemake
 
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
         module = item.module.__name__
         item.add_marker(pytest.mark.xdist_group(SHARED_GROUPS.get(module, module)))
-    first = {m: i for i, m in enumerate(WORKFLOW_MODULES)}
-    items.sort(key=lambda item: first.get(item.module.__name__, len(first)))  # stable: the rest keep their order
+    # stable: the rest keep their order
+    items.sort(key=lambda item: (not runs_snakemake(item.module), item.module.__name__ not in SHARED_GROUPS))
 
 
 @pytest.fixture(scope="session")

@@ -340,6 +340,13 @@ def _all_finite(y):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _runaway(state, v_limit):
+    """Whether the axle's speed (state[0], state[1]: its two velocity components, m/s) exceeds ``v_limit``
+    (0: no limit); the 2D and the 3D integrators end a run on it as ``RUNAWAY``."""
+    return v_limit > 0.0 and math.sqrt(state[0] * state[0] + state[1] * state[1]) > v_limit
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _output_time(k, refine, t, h, tnew):
     """Output point k (1 .. refine) of the step from t (s) of size h (s), as ode45's ``Refine``: (t_out s, frac).
 
@@ -695,7 +702,7 @@ def integrate(
 
         if ynew[3] < z_floor:
             return SANK, n_lin, n_ev, n_traj, n_steps, n_rhs, tnew
-        if v_limit > 0.0 and math.sqrt(ynew[0] * ynew[0] + ynew[1] * ynew[1]) > v_limit:
+        if _runaway(ynew, v_limit):
             return RUNAWAY, n_lin, n_ev, n_traj, n_steps, n_rhs, tnew
         if stop_after > 0 and n_lin >= stop_after:
             return OK, n_lin, n_ev, n_traj, n_steps, n_rhs, tnew

@@ -40,9 +40,11 @@ from rftcore.kernels.integrator import (
     _A,
     _B,
     _C,
+    _all_finite,
     _error_norm,
     _grow,
     _initial_step,
+    _runaway,
     _shrink,
     _stage_sum,
     _step_end,
@@ -446,6 +448,7 @@ def integrate_planar(y0, t_end, rtol, atol, max_step, max_steps, z_floor, cx, cy
     hmax = max_step if max_step > 0.0 else 0.1 * t_end
     threshold = atol / rtol
     power = 0.2
+    v_limit = params[D_V_LIMIT]
     t = 0.0
     planar_rhs(t, y, K[0], cx, cy, cz, nx, ny, nz, area, coeffs, params, acc)
     n_out = _store(traj, np.int64(0), t, y, acc)  # int64 as in the loop: one compilation of _store, not two
@@ -477,14 +480,12 @@ def integrate_planar(y0, t_end, rtol, atol, max_step, max_steps, z_floor, cx, cy
                 done = False
             else:
                 break
-        for i in range(n_state):
-            if not math.isfinite(ynew[i]):
-                return NON_FINITE, n_out, n_steps, t
+        if not _all_finite(ynew):
+            return NON_FINITE, n_out, n_steps, t
         n_out = _store(traj, n_out, tnew, ynew, acc)  # acc: the loads of the last evaluation, f(t_new, y_new)
         if ynew[3] < z_floor:
             return SANK, n_out, n_steps, tnew
-        v_limit = params[D_V_LIMIT]
-        if v_limit > 0.0 and math.sqrt(ynew[0] * ynew[0] + ynew[1] * ynew[1]) > v_limit:
+        if _runaway(ynew, v_limit):
             return RUNAWAY, n_out, n_steps, tnew
         if done:
             break
