@@ -206,6 +206,26 @@ def test_sweep_grid_is_x_major_and_matches_single_points():
     assert means["min_velocity_x"] in (150.0, 200.0)
 
 
+def test_triangle_wheel_optima_stop_at_the_thesis_window_and_read_an_exact_runs_numbers():
+    # The readings run their points in thesis mode, which stops each once its window is known; an exact-mode
+    # sweep of the same settings steps the same way up to crossing V, so its thesis window is the same bit for bit.
+    exact = SolverSettings(averaging="exact")
+    fractions, omegas = [0.3, 0.5, 0.7], [3.0, 6.0]
+    grid = [lambda f: r.triangle_wheel_variant("closing bar", f * H, H, W, 8), fractions, omegas]
+    conditions = lambda w: Conditions(omega=w, mass=68.0, width=0.01)  # noqa: E731  (the optima's defaults)
+    full = r._sweep_grid(*grid, conditions, exact, 1)
+    short = r._sweep_grid(*grid, conditions, SolverSettings(averaging="thesis"), 1)
+    assert (full["status"] == 0).all()
+    for name in ("thesis_v_avg", "thesis_power_avg"):
+        np.testing.assert_array_equal(short[name].values, full[name].values)
+    found = r.triangle_wheel_optima(
+        "closing bar", fractions, omegas, height=H, width=W, segments_per_bar=8, solver=exact
+    )
+    means = r.optimum_means(full)
+    assert found["min_velocity_depth_m"] == means["min_velocity_x"] * H
+    assert found["max_power_depth_m"] == means["max_power_x"] * H
+
+
 def test_reading_row_agreement_uses_the_tolerance():
     assert r.reading_row("1", "q", "x", 0.34, 0.3, 0.05)["agrees"] == "yes"
     assert r.reading_row("1", "q", "x", 0.36, 0.3, 0.05)["agrees"] == "no"

@@ -8,6 +8,7 @@ four-spoke tangency works on the study's cube.  SI inside; degrees only in the r
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import xarray as xr
@@ -162,13 +163,18 @@ def triangle_wheel_optima(
     gravity: float = EARTH_GRAVITY,
     threads: int = 1,
 ) -> dict:
-    """Depths (m, from the axle) of minimum v and maximum P of one wheel variant, averaged over ``omegas``."""
+    """Depths (m, from the axle) of minimum v and maximum P of one wheel variant, averaged over ``omegas``.
+
+    The depths are read from the thesis window (Figs. 2-22 / 2-23), so the points run in thesis mode whatever
+    ``solver.averaging`` says: a point stops once its window is known, and the window's numbers are those of an
+    exact-mode run of the same settings bit for bit (the same steps up to crossing V; docs/model.md, "Early stop").
+    """
     ds = _sweep_grid(
         lambda f: triangle_wheel_variant(variant, f * height, height, width, segments_per_bar),
         fractions,
         omegas,
         lambda w: Conditions(omega=w, mass=mass, width=tread_width, gravity=gravity, medium=medium),
-        solver,
+        replace(solver, averaging="thesis"),
         threads,
     )
     means = optimum_means(ds)
