@@ -349,7 +349,8 @@ def triangle_wheel_reading_rows(cube: xr.Dataset, threads: int = 1) -> list[dict
     """Hypotheses 1-3 and 6 on section 2.4.3 from the study's cube: far-end depths, a closing bar, the vertex
     leading, the width :data:`WHEEL_WIDTH_READING_FRACTION` H.
 
-    The variants are swept on the cube's own grid, fixed values, medium and solver settings (seconds).
+    The variants are swept on the cube's own grid, fixed values, medium and solver settings, in thesis mode
+    (:func:`triangle_wheel_optima`; seconds).
     """
     spec = cube_spec(cube)
     solver, medium, gravity, fixed = spec.solver, media.medium(spec.medium), spec.gravity, spec.fixed
