@@ -1,6 +1,6 @@
 """Command line: ``rft simulate DESIGN [flags]`` (SI units; ``*-deg`` flags for angles),
 ``rft animate DESIGN [flags] --output FILE.gif``, ``rft forces DESIGN [flags] --sinkage H (--slip S | --vx V)
---omega W``, ``rft slip-curve DESIGN [flags] --mass M [--slips START:STOP:STEP] [--dynamic] [--model rft3d]``,
+--omega W``, ``rft slip-curve DESIGN [flags] --mass M [--slips a,b,c | START:STOP:STEP] [--dynamic] [--model rft3d]``,
 ``rft optimise DESIGN --bounds NAME=LOW:HIGH [--objective O] [--pareto O2 | --bands] [conditions] [--json]``,
 ``rft sweep DESIGN [flags] --omega GRID --mass GRID [--drawbar GRID] [--gravity GRID] [--model rft3d
 [--slip-angle-deg GRID]] --output FILE.nc``,
@@ -397,7 +397,7 @@ def _periods(text):
 
 
 def _range_values(text):
-    """START:STOP:STEP -> the values from START to STOP (included) by STEP (``--slips``, ``rft sweep``'s grids)."""
+    """START:STOP:STEP -> the values from START to STOP (included) by STEP (:func:`_value_grid`'s ranges)."""
     try:
         start, stop, step = (float(p) for p in text.split(":"))
     except ValueError:
@@ -628,10 +628,11 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--vz", type=float, default=0.0, help="vertical axle velocity, m/s (quasi-static; default 0)")
     sc.add_argument(
         "--slips",
-        type=_range_values,
+        type=_value_grid,
         default=DEFAULT_SLIPS,
-        metavar="START:STOP:STEP",
-        help=f"slip grid, stop included (default {DEFAULT_SLIPS}: driving slips; negative slips brake)",
+        metavar="GRID",
+        help=f"slip grid: a,b,c or START:STOP:STEP, stop included (default {DEFAULT_SLIPS}: driving slips; "
+        "negative slips brake)",
     )
     sc.add_argument(
         "--dynamic",

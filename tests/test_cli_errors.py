@@ -205,6 +205,8 @@ CASES = [
     ("slip-curve", SLIP_CURVE + ["--slips", "0:nan:0.1"], "--slips"),
     ("slip-curve", SLIP_CURVE + ["--slips", "0.9:0:0.1"], "--slips"),
     ("slip-curve", SLIP_CURVE + ["--slips", "0:1"], "--slips"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0,x,0.2"], "--slips"),
+    ("slip-curve", SLIP_CURVE + ["--slips", "0,inf"], "--slips"),
     ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--mass", "nan"], "--mass"),
     ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--width", "-1"], "--width"),
     ("slip-curve", SLIP_CURVE + ["--slips", "0:0.9:0.1", "--omega", "0"], "--omega"),

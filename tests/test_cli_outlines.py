@@ -137,6 +137,8 @@ def test_forces_and_slip_curve_on_a_polar_wheel(capsys):
     curves = json.loads(capsys.readouterr().out)["quasi_static"]
     assert curves["slip"] == [0.0, 0.2, 0.4] and all(s == "ok" for s in curves["status"])
     assert curves["drawbar_pull"][2] > curves["drawbar_pull"][0]  # more slip, more pull
+    main([*argv, "--mass", "5", "--slips", "0,0.2,0.4", "--json"])  # a list, as rft sweep's grids take
+    assert json.loads(capsys.readouterr().out)["quasi_static"] == curves
     main([*argv, "--mass", "5", "--json"])  # no --slips: the driving slips 0 to 0.9
     slips = json.loads(capsys.readouterr().out)["quasi_static"]["slip"]
     assert slips == [round(0.05 * i, 12) for i in range(19)] and cli.DEFAULT_SLIPS == "0:0.9:0.05"
