@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import math
+import signal
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -76,4 +77,5 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # piped into head: stop quietly
     raise SystemExit(main())
