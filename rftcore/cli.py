@@ -278,7 +278,8 @@ NEGATIVE_VALUE = re.compile(r"^-\d+$|^-\d*\.\d+$|^-[\d.]+(?:[eE][-+]?\d+)?[:,]")
 
 
 def _value_grid(text):
-    """A number, a list a,b,c or START:STOP:STEP (:func:`_range_values`) -> the values (``rft sweep``'s grids)."""
+    """A number, a list a,b,c or START:STOP:STEP (:func:`_range_values`) -> the values (``rft sweep``'s grids,
+    ``rft slip-curve --slips``)."""
     if ":" in text:
         return _range_values(text)
     try:
